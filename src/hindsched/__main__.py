@@ -1,0 +1,5 @@
+"""``python -m hindsched``."""
+
+from hindsched.cli import main
+
+raise SystemExit(main())

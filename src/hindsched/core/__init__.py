@@ -1,0 +1,4 @@
+"""The core of hindsched: model, state, dynamics, interfaces, plugins and config.
+
+Core imports no concrete solver and no concrete domain.
+"""

@@ -1,0 +1,155 @@
+"""The domain interface: instance generator, task transitions T and contingencies F.
+
+A domain plugin subclasses :class:`Domain`. The base class is a complete, simple
+domain on its own: a task fails with its per-agent ``failure`` probability, after
+its full duration, and a failed task is done again (a copy takes its place
+before its successors). The built-in domains override what they model differently.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+from hindsched.core.errors import PluginError
+from hindsched.core.frozen import FrozenMap
+from hindsched.core.htn import Leaf, Seq, replace_leaf
+from hindsched.core.model import Problem, Task
+from hindsched.core.options import PluginOptions, coerce_options
+from hindsched.core.state import SUCCESS, State
+
+__all__ = ["FAILURE", "Attempt", "Domain", "Outcome", "Scenario"]
+
+FAILURE = "failure"
+
+Attempt = tuple[str, str]
+"""A ``(task, agent)`` pair: that agent doing that task."""
+
+
+@dataclass(frozen=True, slots=True)
+class Outcome:
+    """One way a task attempt can end: its label, probability and actual duration.
+
+    ``detail`` carries domain data, e.g. the tasks a failed test revealed.
+    """
+
+    label: str
+    probability: float
+    duration: int
+    detail: tuple[str, ...] = ()
+
+    @property
+    def nominal(self) -> bool:
+        """Whether this is the plain success (no contingency)."""
+        return self.label == SUCCESS
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Common random numbers: one fixed uniform draw per task attempt (keyed by task id).
+
+    A task fails when its draw falls below the failure probability of the agent
+    doing it, so every method faces the same luck and a safer agent still
+    prevents a failure. ``draws`` pins chosen keys (predefined scenarios).
+    """
+
+    seed: int
+    draws: Mapping[str, float] = field(default_factory=FrozenMap)
+    name: str = ""
+
+    def draw(self, key: str) -> float:
+        """The uniform [0, 1) draw for ``key``."""
+        if key in self.draws:
+            return float(self.draws[key])
+        digest = hashlib.blake2b(f"{self.seed}\x00{key}".encode(), digest_size=8).digest()
+        return int.from_bytes(digest, "big") / 2.0**64
+
+
+class Domain:
+    """Base class of domain plugins (and the generic domain of problem files)."""
+
+    name: ClassVar[str] = "static"
+    Options: ClassVar[type[PluginOptions]] = PluginOptions
+
+    def __init__(self, options: PluginOptions | Mapping[str, Any] | None = None) -> None:
+        self.options = coerce_options(self.Options, options, f"domain {self.name}")
+
+    # -- instances ----------------------------------------------------------------------------
+    def generate(self, seed: int = 0) -> Problem:
+        """A problem instance for these options and ``seed``."""
+        raise PluginError(f"domain {self.name} does not generate problems")
+
+    # -- T(s_tau, a, s'_tau) ------------------------------------------------------------------
+    def outcomes(self, state: State, task: str, agent: str) -> tuple[Outcome, ...]:
+        """The outcome distribution of ``agent`` doing ``task`` from ``state``."""
+        t = state.problem.task(task)
+        d = t.durations[agent]
+        p = t.failure_prob(agent)
+        if p <= 0.0:
+            return (Outcome(SUCCESS, 1.0, d),)
+        if p >= 1.0:
+            return (Outcome(FAILURE, 1.0, d),)
+        return (Outcome(SUCCESS, 1.0 - p, d), Outcome(FAILURE, p, d))
+
+    def planned_outcome(
+        self, state: State, task: str, agent: str, failing: frozenset[Attempt] = frozenset()
+    ) -> Outcome:
+        """The determinized outcome: a failure if ``(task, agent)`` is in ``failing``, else the
+        most likely one (paper Sec. IV: most-likely determinization)."""
+        options = self.outcomes(state, task, agent)
+        if (task, agent) in failing:
+            failed = [o for o in options if not o.nominal]
+            if failed:
+                return max(failed, key=lambda o: o.probability)
+        return max(options, key=lambda o: (o.probability, o.nominal))
+
+    def culprits(
+        self, state: State, task: str, agent: str, outcome: Outcome
+    ) -> tuple[Attempt, ...]:
+        """The failed attempts an outcome reveals (the attempt itself here)."""
+        return () if outcome.nominal else ((task, agent),)
+
+    # -- F(tau, T, HTN) -----------------------------------------------------------------------
+    def contingency(self, state: State, task: str, agent: str, outcome: Outcome) -> Problem:
+        """The problem after ``task`` ended with a contingency outcome: here, a redo copy."""
+        problem = state.problem
+        redo = _copy_task(problem.task(task), f"{task}/redo", kind="redo", origin=task)
+        htn = replace_leaf(problem.htn, task, Seq((Leaf(task), Leaf(redo.id))))
+        return problem.replace(tasks=(*problem.tasks, redo), htn=htn)
+
+    def anticipate(self, state: State, failing: Iterable[Attempt]) -> Problem:
+        """The problem with the contingencies that ``failing`` attempts will trigger, added
+        ahead of time (mitigation, eq. 13, re-plans from the root knowing them)."""
+        current = state
+        for task, agent in sorted(failing):
+            if task not in current.problem.task_index or current.is_done(task):
+                continue
+            outcome = self.planned_outcome(current, task, agent, frozenset({(task, agent)}))
+            if outcome.nominal:
+                continue
+            current = current.with_problem(self.contingency(current, task, agent, outcome))
+        return current.problem
+
+    # -- execution against a scenario ---------------------------------------------------------
+    def realize(self, state: State, task: str, agent: str, scenario: Scenario) -> Outcome:
+        """The outcome this scenario's draw gives ``agent`` doing ``task``."""
+        options = self.outcomes(state, task, agent)
+        if len(options) == 1:
+            return options[0]
+        u = scenario.draw(task)
+        # failures first, so a draw below p(agent) is a failure whatever the agent
+        ordered = sorted(options, key=lambda o: o.nominal)
+        acc = 0.0
+        for o in ordered:
+            acc += o.probability
+            if u < acc:
+                return o
+        return ordered[-1]
+
+
+def _copy_task(task: Task, new_id: str, kind: str, origin: str) -> Task:
+    attrs = dict(task.attrs)
+    attrs["origin"] = origin
+    return Task(new_id, task.durations, task.failure, kind=kind, attrs=attrs)

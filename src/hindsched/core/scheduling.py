@@ -1,0 +1,182 @@
+"""The determinized problem M_d a low-level solver sees (paper Sec. IV-A).
+
+Extracted from a state: the incomplete tasks (eq. sets T, T_curr), each with its
+modes ``(agent, duration)`` (N_tau, p[i,k]), the precedence pairs P among them,
+running tasks fixed to their agent at time 0 with their remaining duration
+(eq. 10), and release pairs (an agent idle until a task ends). Times are relative
+to the state's time. Everything is index-based and hashable, so identical
+determinized problems can be solved once.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from functools import cached_property
+
+from hindsched.core.domain import Attempt, Domain
+from hindsched.core.dynamics import possible_outcomes
+from hindsched.core.state import Phase, State
+
+__all__ = ["SchedulingProblem", "determinize"]
+
+_DEFAULT_DOMAIN = Domain()
+
+
+@dataclass(frozen=True)
+class SchedulingProblem:
+    """A deterministic multi-agent scheduling problem (a flexible job shop with an HTN order).
+
+    ``modes[i]`` lists ``(agent index, duration)`` for task ``i``; ``precedence``
+    holds ``(i, j)``: task i ends before task j starts; ``running`` lists tasks that
+    must start at 0 (their only mode is the agent doing them, with the remaining
+    time); ``releases`` holds ``(k, i)``: agent k starts nothing before task i ends.
+    """
+
+    agents: tuple[str, ...]
+    tasks: tuple[str, ...]
+    modes: tuple[tuple[tuple[int, int], ...], ...]
+    precedence: tuple[tuple[int, int], ...] = ()
+    running: tuple[int, ...] = ()
+    releases: tuple[tuple[int, int], ...] = ()
+    name: str = field(default="", compare=False)
+    forbidden: tuple[Attempt, ...] = field(default=(), compare=False)
+
+    @cached_property
+    def task_index(self) -> dict[str, int]:
+        """Position of each task id."""
+        return {t: i for i, t in enumerate(self.tasks)}
+
+    @cached_property
+    def agent_index(self) -> dict[str, int]:
+        """Position of each agent id."""
+        return {a: i for i, a in enumerate(self.agents)}
+
+    @cached_property
+    def durations(self) -> tuple[dict[int, int], ...]:
+        """Per task, ``{agent index: duration}``."""
+        return tuple(dict(m) for m in self.modes)
+
+    @cached_property
+    def predecessors(self) -> tuple[tuple[int, ...], ...]:
+        """Per task, the tasks that must end before it starts."""
+        preds: list[list[int]] = [[] for _ in self.tasks]
+        for i, j in self.precedence:
+            preds[j].append(i)
+        return tuple(tuple(p) for p in preds)
+
+    @cached_property
+    def successors(self) -> tuple[tuple[int, ...], ...]:
+        """Per task, the tasks that must start after it ends."""
+        succ: list[list[int]] = [[] for _ in self.tasks]
+        for i, j in self.precedence:
+            succ[i].append(j)
+        return tuple(tuple(s) for s in succ)
+
+    @cached_property
+    def topological_order(self) -> tuple[int, ...] | None:
+        """Tasks in an order respecting precedence, or None if precedence has a cycle."""
+        indeg = [len(p) for p in self.predecessors]
+        stack = [i for i, d in enumerate(indeg) if d == 0]
+        order: list[int] = []
+        while stack:
+            i = stack.pop()
+            order.append(i)
+            for j in self.successors[i]:
+                indeg[j] -= 1
+                if indeg[j] == 0:
+                    stack.append(j)
+        return tuple(order) if len(order) == len(self.tasks) else None
+
+    def infeasibility(self) -> str | None:
+        """Why the problem obviously has no schedule, or None."""
+        for i, m in enumerate(self.modes):
+            if not m:
+                return f"task {self.tasks[i]} has no allowed agent"
+        if self.topological_order is None:
+            return "the precedence constraints form a cycle"
+        busy: dict[int, int] = {}
+        for i in self.running:
+            if len(self.modes[i]) != 1:
+                return f"running task {self.tasks[i]} must have exactly one mode"
+            k = self.modes[i][0][0]
+            if k in busy:
+                return f"agent {self.agents[k]} runs two tasks at once"
+            busy[k] = i
+        return None
+
+    def horizon(self) -> int:
+        """A makespan every feasible left-shifted schedule stays within: the sum of the
+        longest mode of every task."""
+        return sum(max(d for _, d in m) for m in self.modes if m)
+
+    def lower_bound(self) -> int:
+        """A simple bound: the longest precedence chain at fastest modes, and the total
+        fastest work shared among all agents."""
+        order = self.topological_order
+        if not self.tasks or order is None or any(not m for m in self.modes):
+            return 0
+        fastest = [min(d for _, d in m) for m in self.modes]
+        tail = [0] * len(self.tasks)
+        for i in reversed(order):
+            tail[i] = fastest[i] + max((tail[j] for j in self.successors[i]), default=0)
+        chain = max(tail)
+        load = -(-sum(fastest) // max(1, len(self.agents)))
+        return max(chain, load)
+
+
+def determinize(
+    state: State,
+    domain: Domain | None = None,
+    failing: Iterable[Attempt] = (),
+    forbidden: Iterable[Attempt] = (),
+) -> SchedulingProblem:
+    """M_d for ``state``: most-likely outcomes, except attempts in ``failing``, which fail
+    (their contingency tasks added ahead of time and the task pinned to that agent,
+    eq. 13), and without the ``forbidden`` attempts (eq. 14)."""
+    domain = domain or _DEFAULT_DOMAIN
+    failing = frozenset(failing)
+    forbidden = frozenset(forbidden)
+    if failing:
+        state = state.with_problem(domain.anticipate(state, failing))
+    problem = state.problem
+    pinned = {t: a for t, a in failing if t in problem.task_index}
+    ids = [
+        t.id for t, ts in zip(problem.tasks, state.tasks, strict=True) if ts.phase is not Phase.DONE
+    ]
+    index = {t: i for i, t in enumerate(ids)}
+    agents = tuple(a.id for a in problem.agents)
+    agent_index = problem.agent_index
+    modes: list[tuple[tuple[int, int], ...]] = []
+    running: list[int] = []
+    for i, task_id in enumerate(ids):
+        ts = state.of(task_id)
+        if ts.phase is Phase.RUNNING:
+            assert ts.agent is not None and ts.start is not None
+            options = possible_outcomes(state, domain, task_id, ts.agent, ts.start)
+            best = max(options, key=lambda o: (o.probability, o.nominal))
+            remaining = ts.start + best.duration - state.time
+            modes.append(((agent_index[ts.agent], remaining),))
+            running.append(i)
+            continue
+        task = problem.task(task_id)
+        allowed = [pinned[task_id]] if task_id in pinned else list(task.durations)
+        allowed = [a for a in allowed if (task_id, a) not in forbidden]
+        modes.append(
+            tuple(
+                (agent_index[a], domain.planned_outcome(state, task_id, a, failing).duration)
+                for a in allowed
+            )
+        )
+    precedence = tuple((index[a], index[b]) for a, b in problem.edges if a in index and b in index)
+    releases = tuple((agent_index[a], index[t]) for a, t in problem.releases if t in index)
+    return SchedulingProblem(
+        agents=agents,
+        tasks=tuple(ids),
+        modes=tuple(modes),
+        precedence=precedence,
+        running=tuple(running),
+        releases=releases,
+        name=problem.name,
+        forbidden=tuple(sorted(forbidden)),
+    )

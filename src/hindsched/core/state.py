@@ -1,0 +1,181 @@
+"""MMDP states (paper Sec. III-C): task phases, agent availability, current time.
+
+A task is pending (unattempted), running (agent, start) or done (agent, start,
+end, outcome label); agents are idle, busy or unavailable, which follows from the
+task states and the problem's release pairs. States are frozen and hashable;
+search trees and caches key on them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from enum import IntEnum, StrEnum
+from functools import cached_property
+from typing import Any
+
+from hindsched.core.model import Problem
+
+__all__ = ["SUCCESS", "AgentStatus", "Phase", "State", "TaskState"]
+
+SUCCESS = "success"
+"""Outcome label of a nominal completion; any other label is a contingency."""
+
+
+class Phase(IntEnum):
+    """Where a task is in its life."""
+
+    PENDING = 0
+    RUNNING = 1
+    DONE = 2
+
+
+class AgentStatus(StrEnum):
+    """What an agent is doing."""
+
+    IDLE = "idle"
+    BUSY = "busy"
+    UNAVAILABLE = "unavailable"
+
+
+@dataclass(frozen=True, slots=True)
+class TaskState:
+    """The state of one task; ``outcome`` is the label of a done task's completion."""
+
+    phase: Phase = Phase.PENDING
+    agent: str | None = None
+    start: int | None = None
+    end: int | None = None
+    outcome: str | None = None
+
+
+_PENDING = TaskState()
+
+
+@dataclass(frozen=True, eq=False)
+class State:
+    """A decision epoch: the cell problem as it stands, each task's state, and the time.
+
+    ``tasks`` is aligned with ``problem.tasks``; contingencies grow the problem,
+    and the new tasks start pending.
+    """
+
+    time: int
+    problem: Problem
+    tasks: tuple[TaskState, ...]
+
+    @classmethod
+    def initial(cls, problem: Problem, time: int = 0) -> State:
+        """Every task pending, every agent idle (unless released later)."""
+        return cls(time, problem, (_PENDING,) * len(problem.tasks))
+
+    # -- task views ---------------------------------------------------------------------------
+    def of(self, task_id: str) -> TaskState:
+        """The state of one task."""
+        return self.tasks[self.problem.task_index[task_id]]
+
+    def is_done(self, task_id: str) -> bool:
+        """Whether the task has completed (with any outcome)."""
+        return self.of(task_id).phase is Phase.DONE
+
+    @cached_property
+    def running(self) -> tuple[tuple[str, str, int], ...]:
+        """Running tasks as ``(task, agent, start)``."""
+        return tuple(
+            (t.id, ts.agent, ts.start)  # type: ignore[misc]
+            for t, ts in zip(self.problem.tasks, self.tasks, strict=True)
+            if ts.phase is Phase.RUNNING
+        )
+
+    @cached_property
+    def pending(self) -> tuple[str, ...]:
+        """Ids of tasks not yet started."""
+        return tuple(
+            t.id
+            for t, ts in zip(self.problem.tasks, self.tasks, strict=True)
+            if ts.phase is Phase.PENDING
+        )
+
+    @cached_property
+    def ready(self) -> tuple[str, ...]:
+        """Pending tasks whose predecessors are all done."""
+        preds = self.problem.predecessors
+        return tuple(t for t in self.pending if all(self.is_done(p) for p in preds[t]))
+
+    @property
+    def is_goal(self) -> bool:
+        """Every task done."""
+        return all(ts.phase is Phase.DONE for ts in self.tasks)
+
+    # -- agent views --------------------------------------------------------------------------
+    @cached_property
+    def _agent_status(self) -> dict[str, AgentStatus]:
+        status = {a.id: AgentStatus.IDLE for a in self.problem.agents}
+        for agent, task in self.problem.releases:
+            if not self.is_done(task):
+                status[agent] = AgentStatus.UNAVAILABLE
+        for _, agent, _ in self.running:
+            status[agent] = AgentStatus.BUSY
+        return status
+
+    def agent_status(self, agent: str) -> AgentStatus:
+        """Idle, busy or unavailable."""
+        return self._agent_status[agent]
+
+    @cached_property
+    def idle_agents(self) -> tuple[str, ...]:
+        """Agents free to take a task now, in problem order."""
+        return tuple(a for a, s in self._agent_status.items() if s is AgentStatus.IDLE)
+
+    # -- derived states -----------------------------------------------------------------------
+    def with_updates(self, updates: Mapping[str, TaskState], time: int | None = None) -> State:
+        """A copy with some task states replaced (and optionally a new time)."""
+        tasks = list(self.tasks)
+        index = self.problem.task_index
+        for task_id, ts in updates.items():
+            tasks[index[task_id]] = ts
+        return State(self.time if time is None else time, self.problem, tuple(tasks))
+
+    def with_problem(self, problem: Problem) -> State:
+        """The same task states on a grown problem (new tasks pending)."""
+        if problem is self.problem:
+            return self
+        old = {t.id: ts for t, ts in zip(self.problem.tasks, self.tasks, strict=True)}
+        return State(self.time, problem, tuple(old.get(t.id, _PENDING) for t in problem.tasks))
+
+    def history(self) -> Iterable[tuple[str, TaskState]]:
+        """Started tasks with their states, in problem order."""
+        for t, ts in zip(self.problem.tasks, self.tasks, strict=True):
+            if ts.phase is not Phase.PENDING:
+                yield t.id, ts
+
+    # -- identity -----------------------------------------------------------------------------
+    @cached_property
+    def _hash(self) -> int:
+        return hash((self.time, self.problem, self.tasks))
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if not isinstance(other, State):
+            return NotImplemented
+        return (
+            self._hash == other._hash
+            and self.time == other.time
+            and self.tasks == other.tasks
+            and self.problem == other.problem
+        )
+
+    def __getstate__(self) -> dict[str, Any]:
+        # cached views hold string hashes, which differ between processes: never pickle them
+        return {"time": self.time, "problem": self.problem, "tasks": self.tasks}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+
+    def __repr__(self) -> str:
+        done = sum(ts.phase is Phase.DONE for ts in self.tasks)
+        return f"State(t={self.time}, {done}/{len(self.tasks)} done, running={self.running})"

@@ -1,0 +1,1 @@
+"""Domains: the contingency domains, the assembly HTN template and .fjs reading."""

@@ -1,0 +1,1 @@
+"""Built-in plugins: thin ``@hookimpl`` modules, registered like third-party ones."""

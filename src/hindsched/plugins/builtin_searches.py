@@ -1,0 +1,13 @@
+"""Registers the built-in high-level searches."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from hindsched.core.hookspecs import hookimpl
+
+
+@hookimpl
+def register_searches(register: Callable[[type[Any]], None]) -> None:
+    """None yet."""

@@ -1,0 +1,1 @@
+"""Low-level schedulers of determinized problems."""

@@ -1,0 +1,138 @@
+"""A constructive scheduler by priority dispatching rules; answers in milliseconds.
+
+Serial list scheduling: repeatedly take a task whose predecessors are all
+scheduled and put it on one of its agents as early as that agent, its
+predecessors and the agent's releases allow. The rule picks which task:
+
+- ``eft``: the (task, agent) pair finishing earliest;
+- ``mwkr``: among tasks that can start earliest, the most work remaining after it;
+- ``spt``: among tasks that can start earliest, the shortest;
+- ``best``: run every rule and keep the shortest schedule.
+
+It respects everything the exact solvers do, gives them a horizon and a first
+solution, and gives searches a scheduler for rollouts and large problems.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from hindsched.core.schedule import Assignment, Schedule, Status
+from hindsched.core.scheduling import SchedulingProblem
+from hindsched.core.solver import Solver, SolverOptions
+
+__all__ = ["RULES", "DispatchOptions", "DispatchSolver", "dispatch_schedule"]
+
+Rule = Literal["eft", "mwkr", "spt"]
+RULES: tuple[Rule, ...] = ("eft", "mwkr", "spt")
+
+
+class DispatchOptions(SolverOptions):
+    """Options of the dispatching-rule scheduler."""
+
+    rule: Literal["eft", "mwkr", "spt", "best"] = Field(default="best", description="priority rule")
+
+
+class DispatchSolver(Solver):
+    """Priority dispatching rules (most work remaining, shortest time, earliest finish)."""
+
+    name = "dispatch"
+    Options = DispatchOptions
+    options: DispatchOptions
+
+    def _solve(
+        self, problem: SchedulingProblem, warm_start: Schedule | None, time_limit_s: float
+    ) -> Schedule:
+        return dispatch_schedule(problem, self.options.rule)
+
+
+def dispatch_schedule(problem: SchedulingProblem, rule: str = "best") -> Schedule:
+    """A schedule of ``problem`` built by ``rule`` (or the best of all rules)."""
+    rules = RULES if rule == "best" else (rule,)
+    best: Schedule | None = None
+    for r in rules:
+        result = _dispatch(problem, r)
+        if result.has_solution and (best is None or (result.makespan or 0) < (best.makespan or 0)):
+            best = result
+    if best is None:
+        return Schedule(Status.UNKNOWN, solver="dispatch")
+    lb = problem.lower_bound()
+    status = Status.OPTIMAL if best.makespan == lb else Status.FEASIBLE
+    return Schedule(status, best.assignments, best.makespan, lb, "dispatch")
+
+
+def _tails(problem: SchedulingProblem) -> list[int]:
+    """Longest fastest-mode work from each task to the end (for most-work-remaining)."""
+    order = problem.topological_order or tuple(range(len(problem.tasks)))
+    fastest = [min((d for _, d in m), default=0) for m in problem.modes]
+    tail = [0] * len(problem.tasks)
+    for i in reversed(order):
+        tail[i] = fastest[i] + max((tail[j] for j in problem.successors[i]), default=0)
+    return tail
+
+
+def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
+    n = len(problem.tasks)
+    preds = problem.predecessors
+    succs = problem.successors
+    tail = _tails(problem)
+    agent_free = [0] * len(problem.agents)
+    blockers = [0] * len(problem.agents)  # release tasks not yet scheduled, per agent
+    release_end = [0] * len(problem.agents)
+    releases_of: dict[int, list[int]] = {}
+    for k, i in problem.releases:
+        blockers[k] += 1
+        releases_of.setdefault(i, []).append(k)
+    end = [-1] * n
+    missing = [len(p) for p in preds]
+    out: list[Assignment] = []
+
+    def place(i: int, k: int, start: int, d: int) -> None:
+        end[i] = start + d
+        agent_free[k] = start + d
+        out.append(Assignment(problem.tasks[i], problem.agents[k], start, start + d))
+        for j in succs[i]:
+            missing[j] -= 1
+        for b in releases_of.get(i, ()):
+            blockers[b] -= 1
+            release_end[b] = max(release_end[b], start + d)
+
+    running = set(problem.running)
+    for i in problem.running:
+        k, d = problem.modes[i][0]
+        place(i, k, 0, d)
+    eligible = {i for i in range(n) if missing[i] == 0 and i not in running}
+    while eligible:
+        best_key: tuple[int, ...] | None = None
+        choice = (-1, -1, 0, 0)
+        candidates = []
+        for i in eligible:
+            ready = max((end[p] for p in preds[i]), default=0)
+            for k, d in problem.modes[i]:
+                if blockers[k]:
+                    continue
+                start = max(ready, agent_free[k], release_end[k])
+                candidates.append((i, k, start, d))
+        if not candidates:
+            return Schedule(Status.UNKNOWN, solver="dispatch")
+        if rule != "eft":
+            earliest = min(c[2] for c in candidates)
+            candidates = [c for c in candidates if c[2] == earliest]
+        for i, k, start, d in candidates:
+            if rule == "eft":
+                key = (start + d, -tail[i], i, k)
+            elif rule == "mwkr":
+                key = (-tail[i], start + d, i, k)
+            else:
+                key = (d, start + d, i, k)
+            if best_key is None or key < best_key:
+                best_key, choice = key, (i, k, start, d)
+        i, k, start, d = choice
+        place(i, k, start, d)
+        eligible.discard(i)
+        eligible.update(j for j in succs[i] if missing[j] == 0)
+    if len(out) < n:
+        return Schedule(Status.UNKNOWN, solver="dispatch")
+    return Schedule.from_assignments(Status.FEASIBLE, out, solver="dispatch")
