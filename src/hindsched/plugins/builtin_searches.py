@@ -10,4 +10,7 @@ from hindsched.core.hookspecs import hookimpl
 
 @hookimpl
 def register_searches(register: Callable[[type[Any]], None]) -> None:
-    """None yet."""
+    """reactive."""
+    from hindsched.searches.reactive import Reactive
+
+    register(Reactive)

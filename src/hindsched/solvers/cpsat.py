@@ -16,7 +16,7 @@ from ortools.sat.python import cp_model
 from pydantic import Field
 
 from hindsched.core.errors import ConfigError
-from hindsched.core.schedule import Assignment, Schedule, Status
+from hindsched.core.schedule import Assignment, Schedule, Status, check_schedule
 from hindsched.core.scheduling import SchedulingProblem
 from hindsched.core.solver import Solver, SolverOptions
 from hindsched.solvers.dispatch import dispatch_schedule
@@ -58,16 +58,18 @@ class CpSatSolver(Solver):
         self, problem: SchedulingProblem, warm_start: Schedule | None, time_limit_s: float
     ) -> Schedule:
         initial = dispatch_schedule(problem)
+        complete = warm_start is not None and not check_schedule(problem, warm_start)
         hint = warm_start if warm_start is not None and warm_start.has_solution else None
         if hint is None and self.options.hint and initial.has_solution:
             hint = initial
+        # a valid schedule bounds the optimum; a partial or stale one only guides the search
         horizon = problem.horizon()
-        for s in (initial, warm_start):
+        for s in (initial, warm_start if complete else None):
             if s is not None and s.has_solution and s.makespan is not None:
                 horizon = min(horizon, s.makespan)
         model = _Model(problem, horizon, self.options.redundant)
         if hint is not None:
-            model.hint(hint)
+            model.hint(hint, with_makespan=hint is initial or complete)
         solver = cp_model.CpSolver()
         params = solver.parameters
         params.max_time_in_seconds = time_limit_s
@@ -194,7 +196,7 @@ class _Model:
         if len(self.p.tasks) > n_agents > 1:
             self.model.add_cumulative(self.main, [1] * len(self.main), n_agents)
 
-    def hint(self, schedule: Schedule) -> None:
+    def hint(self, schedule: Schedule, with_makespan: bool) -> None:
         """Solution hints from a (possibly partial) schedule of this problem."""
         m = self.model
         agent_index = self.p.agent_index
@@ -209,7 +211,7 @@ class _Model:
             if len(lits) > 1:
                 for kk, x in lits.items():
                     m.add_hint(x, kk == k)
-        if schedule.makespan is not None:
+        if with_makespan and schedule.makespan is not None:
             m.add_hint(self.makespan, schedule.makespan)
 
     def read(self, solver: cp_model.CpSolver) -> list[Assignment]:
