@@ -138,6 +138,75 @@ def cmd_plugins(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_plan(args: argparse.Namespace) -> int:
+    from hindsched import runs
+
+    setup = runs.prepare(args.config, load_instance)
+    state = runs.initial_state(setup, args.state)
+    out: dict[str, Any] = {
+        "problem": setup.problem.name,
+        "time": state.time,
+        "idle_agents": list(state.idle_agents),
+        "searches": {},
+    }
+    for label in setup.searches:
+        search = setup.search(label)
+        try:
+            out["searches"][label] = runs.decision_json(
+                search.decide(state, setup.domain, setup.solver)
+            )
+        finally:
+            runs.close([search])
+    _emit(json.dumps(out, indent=2) + "\n", args.output)
+    return 0
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from hindsched import runs
+    from hindsched.core.simulator import simulate
+
+    setup = runs.prepare(args.config, load_instance)
+    if not setup.searches:
+        raise InputError(f"{args.config}: name at least one search under 'searches'")
+    sim = setup.config.config.simulation
+    n_runs = args.runs or sim.runs
+    seed = sim.seed if args.seed is None else args.seed
+    scenarios = runs.scenarios(setup, n_runs, seed)
+    out = Path(args.output)
+    path = out / "runs.jsonl"
+    if path.exists() and not args.force:
+        raise InputError(f"{path} exists: choose another --output or pass --force")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fh = path.open("w", encoding="utf-8")
+    except OSError as err:
+        raise InputError(f"{out}: cannot write: {err.strerror or err}") from None
+    rows = []
+    with fh:
+        for label in setup.searches:
+            search = setup.search(label)
+            try:
+                for i, scenario in enumerate(scenarios):
+                    result = simulate(setup.problem, setup.domain, search, setup.solver, scenario)
+                    row = runs.record(setup, label, i, scenario, result)
+                    runs.write_json_line(fh, row)
+                    rows.append(row)
+                    if not args.quiet:
+                        print(
+                            f"{label} run {i}: makespan {result.makespan}, "
+                            f"{len(result.failures)} failure(s), {result.decisions} decisions, "
+                            f"{row['planning_time_mean_s']:.3f} s/decision",
+                            flush=True,
+                        )
+            finally:
+                runs.close([search])
+    summary = runs.summarize(rows)
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    for label, s in summary.items():
+        print(f"{label}: mean makespan {s['mean']:.1f} +/- {s['stderr']:.1f} (n={s['n']})")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     parser = _Parser(prog="hindsched", description=__doc__.splitlines()[0] if __doc__ else None)
@@ -156,6 +225,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("instance")
     p.add_argument("schedule")
     p.set_defaults(run=cmd_check)
+
+    p = sub.add_parser("plan", help="the next joint action of each configured search")
+    p.add_argument("config", help="a run configuration (YAML)")
+    p.add_argument("--state", help="the cell's current state (YAML); default: the start")
+    p.add_argument("--output", help="write the JSON here instead of stdout")
+    p.set_defaults(run=cmd_plan)
+
+    p = sub.add_parser("simulate", help="simulate every configured search on common scenarios")
+    p.add_argument("config", help="a run configuration (YAML)")
+    p.add_argument("--runs", type=_count, help="runs per search (default: the config's)")
+    p.add_argument("--seed", type=_seed, help="first scenario seed (default: the config's)")
+    p.add_argument("--output", required=True, help="directory for runs.jsonl and summary.json")
+    p.add_argument("--force", action="store_true", help="overwrite an existing runs.jsonl")
+    p.add_argument("--quiet", action="store_true", help="no line per run")
+    p.set_defaults(run=cmd_simulate)
 
     p = sub.add_parser("plugins", help="list registered domains, solvers and searches")
     p.add_argument("--json", action="store_true", help="print JSON")

@@ -38,7 +38,6 @@ def test_problem_and_solver_options_are_validated_by_the_plugin(tmp_path):
         ("searches: [{name: nosuch}]\n", r"searches\[0\]: unknown search 'nosuch'"),
         ("simulation: {runs: 0}\n", r"simulation.runs: Input should be greater than or equal to 1"),
         ("colour: blue\n", r"colour: unknown key"),
-        ("problem: a.yaml\ndomain: {name: static}\n", "either domain or problem"),
         ("- just\n- a list\n", "a mapping of keys"),
     ],
 )

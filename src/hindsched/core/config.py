@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from hindsched.core.errors import ConfigError, HindschedError, InputError
 from hindsched.core.options import PluginOptions, coerce_options, format_validation_error
@@ -76,7 +76,11 @@ class ExecutorConfig(_Strict):
 
 
 class RunConfig(_Strict):
-    """The whole run: a domain or a problem file, a solver, searches, simulation, executor."""
+    """The whole run: a domain and/or a problem file, a solver, searches, simulation, executor.
+
+    With a domain only, its generator makes the problem; with a problem file only, the
+    generic ``static`` domain runs it; with both, the file's problem runs under the
+    domain's transitions and contingencies."""
 
     domain: PluginSpec | None = None
     problem: str | None = None
@@ -84,12 +88,6 @@ class RunConfig(_Strict):
     searches: list[PluginSpec] = Field(default_factory=list)
     simulation: SimulationConfig = Field(default_factory=SimulationConfig)
     executor: ExecutorConfig = Field(default_factory=ExecutorConfig)
-
-    @model_validator(mode="after")
-    def _one_source(self) -> RunConfig:
-        if self.domain is not None and self.problem is not None:
-            raise ValueError("give either domain or problem, not both")
-        return self
 
 
 @dataclass(frozen=True)

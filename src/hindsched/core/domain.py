@@ -77,8 +77,8 @@ class Domain:
         self.options = coerce_options(self.Options, options, f"domain {self.name}")
 
     # -- instances ----------------------------------------------------------------------------
-    def generate(self, seed: int = 0) -> Problem:
-        """A problem instance for these options and ``seed``."""
+    def generate(self, seed: int | None = None) -> Problem:
+        """A problem instance for these options (``seed`` overrides the options' seed)."""
         raise PluginError(f"domain {self.name} does not generate problems")
 
     # -- T(s_tau, a, s'_tau) ------------------------------------------------------------------

@@ -10,6 +10,7 @@ simulated time. The search never sees the drawn outcomes.
 
 from __future__ import annotations
 
+import itertools
 import time
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -22,7 +23,7 @@ from hindsched.core.search import Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
 
-__all__ = ["ExecutedTask", "Failure", "RunResult", "simulate"]
+__all__ = ["ExecutedTask", "Failure", "RunResult", "check_execution", "simulate"]
 
 
 @dataclass(frozen=True)
@@ -60,10 +61,17 @@ class RunResult:
     planning_time_s: list[float] = field(default_factory=list)
     schedule: list[ExecutedTask] = field(default_factory=list)
     stats: list[dict[str, Any]] = field(default_factory=list)
+    releases: list[tuple[str, str, int]] = field(default_factory=list)
+    final_problem: Problem | None = field(default=None, repr=False)
 
     def to_json(self) -> dict[str, Any]:
-        """A JSON-ready dict."""
-        data = asdict(self)
+        """A JSON-ready dict (without the final problem)."""
+        final, self.final_problem = self.final_problem, None
+        try:
+            data = asdict(self)
+        finally:
+            self.final_problem = final
+        data.pop("final_problem", None)
         data["failures"] = [
             {**asdict(f), "culprits": [list(c) for c in f.culprits]} for f in self.failures
         ]
@@ -106,10 +114,17 @@ def simulate(
                 f"search {search.name} left the cell idle at t={state.time} with tasks "
                 f"{', '.join(state.ready[:3])} ready"
             )
+        before = state.problem.releases
         state = _advance(state, domain, truth, result)
+        if state.problem.releases != before:
+            known = set(before)
+            result.releases += [
+                (a, t, state.time) for a, t in state.problem.releases if (a, t) not in known
+            ]
     else:
         raise InvalidActionError(f"simulation did not finish within {max_steps} steps")
     result.makespan = state.time
+    result.final_problem = state.problem
     result.contingency_tasks = [t.id for t in state.problem.tasks if t.id not in original]
     return result
 
@@ -133,3 +148,46 @@ def _advance(state: State, domain: Domain, truth: dict[str, Outcome], result: Ru
             result.failures.append(Failure(e.task, e.agent, t_next, e.outcome.label, culprits))
         del truth[e.task]
     return complete(state, domain, t_next, events)
+
+
+def check_execution(result: RunResult) -> list[str]:
+    """Every way an executed schedule breaks the final problem: each task done once by a
+    capable agent, no overlap per agent, precedence (contingency tasks included), and no
+    task started by an agent between its incapacitation and the end of its release task."""
+    problem = result.final_problem
+    if problem is None:
+        return ["the run kept no final problem"]
+    errors: list[str] = []
+    done: dict[str, ExecutedTask] = {}
+    for e in result.schedule:
+        if e.task in done:
+            errors.append(f"task {e.task} executed twice")
+        done[e.task] = e
+        if e.agent not in problem.task(e.task).durations:
+            errors.append(f"task {e.task} executed by {e.agent}, who cannot do it")
+        if e.end < e.start:
+            errors.append(f"task {e.task} ends before it starts")
+    errors += [f"task {t.id} never executed" for t in problem.tasks if t.id not in done]
+    for a, b in problem.edges:
+        if a in done and b in done and done[b].start < done[a].end:
+            errors.append(f"{b} starts at {done[b].start} before {a} ends at {done[a].end}")
+    by_agent: dict[str, list[ExecutedTask]] = {}
+    for e in done.values():
+        by_agent.setdefault(e.agent, []).append(e)
+    for agent, items in by_agent.items():
+        items.sort(key=lambda e: (e.start, e.end))
+        for x, y in itertools.pairwise(items):
+            if y.start < x.end:
+                errors.append(f"{agent} overlaps {x.task} and {y.task}")
+    for agent, task, since in result.releases:
+        release = done.get(task)
+        until = release.end if release is not None else result.makespan
+        for e in by_agent.get(agent, []):
+            if since <= e.start < until:
+                errors.append(
+                    f"{agent} starts {e.task} at {e.start} while down "
+                    f"({since} until {task} ends at {until})"
+                )
+    if result.schedule and max(e.end for e in result.schedule) != result.makespan:
+        errors.append("makespan is not the last end")
+    return errors

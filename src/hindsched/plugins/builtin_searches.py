@@ -10,7 +10,13 @@ from hindsched.core.hookspecs import hookimpl
 
 @hookimpl
 def register_searches(register: Callable[[type[Any]], None]) -> None:
-    """reactive."""
+    """reactive, ho, lookahead and mcts."""
+    from hindsched.searches.ho import HindsightOptimization
+    from hindsched.searches.lookahead import Lookahead
+    from hindsched.searches.mcts import MCTS
     from hindsched.searches.reactive import Reactive
 
     register(Reactive)
+    register(HindsightOptimization)
+    register(Lookahead)
+    register(MCTS)

@@ -8,7 +8,7 @@ Identical determinized problems are solved once.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from hindsched.core.domain import Attempt, Domain
@@ -17,8 +17,20 @@ from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
 from hindsched.core.trajectory import Trajectory, extract_trajectory
+from hindsched.searches.parallel import SolvePool
 
-__all__ = ["Plan", "Planner"]
+__all__ = ["Plan", "Planner", "Request"]
+
+
+@dataclass(frozen=True)
+class Request:
+    """One determinization to plan: from ``state``, knowing ``failing`` attempts fail,
+    without the ``forbidden`` ones, warm-started from ``warm_start`` (absolute time)."""
+
+    state: State
+    failing: frozenset[Attempt] = frozenset()
+    forbidden: frozenset[Attempt] = frozenset()
+    warm_start: Schedule | None = None
 
 
 @dataclass(frozen=True)
@@ -38,8 +50,15 @@ class Plan:
 class Planner:
     """Solves determinizations of states for one domain and solver, caching results."""
 
-    def __init__(self, domain: Domain, solver: Solver, time_limit_s: float | None = None) -> None:
+    def __init__(
+        self,
+        domain: Domain,
+        solver: Solver,
+        time_limit_s: float | None = None,
+        pool: SolvePool | None = None,
+    ) -> None:
         self.domain = domain
+        self.pool = pool or SolvePool(1)
         self.solver = solver
         self.time_limit_s = time_limit_s
         self._cache: dict[SchedulingProblem, Schedule] = {}
@@ -62,21 +81,38 @@ class Planner:
     ) -> Plan | None:
         """The optimistic plan from ``state`` for this determinization, or None if the
         solver finds no schedule. ``warm_start`` is in absolute time."""
-        failing = frozenset(failing)
-        problem = determinize(state, self.domain, failing, forbidden)
-        schedule = self._cache.get(problem)
-        if schedule is None:
-            hint = warm_start.shifted(-state.time) if warm_start is not None else None
-            schedule = self.solver.solve(problem, hint, self.time_limit_s)
-            self.calls += 1
-            self.solve_time_s += schedule.wall_time_s
-            self._cache[problem] = schedule
-        else:
-            self.hits += 1
-        if not schedule.has_solution:
-            return None
-        trajectory = extract_trajectory(state, schedule, self.domain, failing)
-        return Plan(problem, schedule.shifted(state.time), trajectory)
+        return self.plan_many(
+            [Request(state, frozenset(failing), frozenset(forbidden), warm_start)]
+        )[0]
+
+    def plan_many(self, requests: Sequence[Request]) -> list[Plan | None]:
+        """Plans for several independent requests; uncached problems are solved by the
+        pool (in parallel when it has workers), results in request order."""
+        problems = [determinize(r.state, self.domain, r.failing, r.forbidden) for r in requests]
+        jobs: dict[SchedulingProblem, tuple[Schedule | None, float | None]] = {}
+        for r, problem in zip(requests, problems, strict=True):
+            if problem in self._cache or problem in jobs:
+                self.hits += 1
+                continue
+            hint = r.warm_start.shifted(-r.state.time) if r.warm_start is not None else None
+            jobs[problem] = (hint, self.time_limit_s)
+        if jobs:
+            batch = [(p, hint, limit) for p, (hint, limit) in jobs.items()]
+            for (problem, _, _), schedule in zip(
+                batch, self.pool.solve(self.solver, batch), strict=True
+            ):
+                self._cache[problem] = schedule
+                self.calls += 1
+                self.solve_time_s += schedule.wall_time_s
+        plans: list[Plan | None] = []
+        for r, problem in zip(requests, problems, strict=True):
+            schedule = self._cache[problem]
+            if not schedule.has_solution:
+                plans.append(None)
+                continue
+            trajectory = extract_trajectory(r.state, schedule, self.domain, r.failing)
+            plans.append(Plan(problem, schedule.shifted(r.state.time), trajectory))
+        return plans
 
     @property
     def hit_rate(self) -> float:

@@ -52,6 +52,7 @@ class Reactive(Search):
     def decide(self, state: State, domain: Domain, solver: Solver) -> Decision:
         began = time.perf_counter()
         planner = self._planner_for(domain, solver)
+        calls0, hits0 = planner.calls, planner.hits
         replanned = state not in self._expected
         if replanned:
             plan = planner.plan(state, warm_start=self._schedule)
@@ -62,7 +63,11 @@ class Reactive(Search):
             self._expected = {step.state: step.action for step in plan.trajectory.steps}
             self._schedule = plan.schedule
             self._makespan = plan.makespan
-        stats = {"replanned": replanned, "calls": planner.calls, "cache_hits": planner.hits}
+        stats = {
+            "replanned": replanned,
+            "solver_calls": planner.calls - calls0,
+            "cache_hits": planner.hits - hits0,
+        }
         return Decision(self._expected[state], self._makespan, stats, time.perf_counter() - began)
 
     def _planner_for(self, domain: Domain, solver: Solver) -> Planner:

@@ -1,0 +1,232 @@
+"""``ho``: hindsight optimization with recovery, mitigation and prevention (paper Alg. 2).
+
+The first determinization is the most likely one from the root; its schedule,
+replayed into a trajectory, seeds the policy tree. Then, per iteration, a
+contingency state is selected (lower confidence bound at state nodes, most
+probable unexplored leaf at action nodes) and reasoned about in hindsight:
+
+- recovery (eq. 12): re-plan from the contingency state;
+- mitigation (eq. 13): re-plan from the root knowing the failures on its path;
+- prevention (eq. 14): re-plan from the root without the failing (task, agent)
+  pairs that another agent could do.
+
+The trajectories are merged into the tree and costs backed up (eq. 15). The
+exploration stage uses all three mechanisms, the exploitation stage recovery
+only. The root action of lowest expected makespan is returned.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from typing import Any
+
+from pydantic import Field
+
+from hindsched.core.domain import Attempt, Domain
+from hindsched.core.errors import InvalidActionError
+from hindsched.core.options import PluginOptions
+from hindsched.core.search import Decision, Search
+from hindsched.core.solver import Solver
+from hindsched.core.state import Phase, State
+from hindsched.searches.parallel import SolvePool
+from hindsched.searches.planner import Plan, Planner, Request
+from hindsched.searches.tree import PolicyTree, StateNode
+
+__all__ = ["HOOptions", "HindsightOptimization"]
+
+
+class HOOptions(PluginOptions):
+    """Options of hindsight optimization. Budgets count reasoning-mechanism calls, as in
+    the paper (incapacitated: 20 and 40; failure testing: 10 and 30)."""
+
+    exploration_calls: int = Field(
+        default=20, ge=0, description="mitigation calls, and prevention calls, per decision"
+    )
+    exploitation_calls: int = Field(
+        default=40, ge=1, description="recovery calls per decision, exploration stage included"
+    )
+    recovery: bool = Field(default=True, description="use the recovery mechanism (eq. 12)")
+    mitigation: bool = Field(default=True, description="use the mitigation mechanism (eq. 13)")
+    prevention: bool = Field(default=True, description="use the prevention mechanism (eq. 14)")
+    ucb_c: float = Field(
+        default=0.05, ge=0, description="exploration constant, relative to the root's cost"
+    )
+    time_limit_s: float | None = Field(
+        default=None, gt=0, description="solver time limit per call (default: the solver's)"
+    )
+    workers: int = Field(default=1, ge=1, description="processes for independent solver calls")
+    max_time_s: float | None = Field(
+        default=None, gt=0, description="stop a decision's search after this wall time"
+    )
+    reuse_tree: bool = Field(
+        default=False, description="keep the subtree of the state reached at the next decision"
+    )
+
+
+class HindsightOptimization(Search):
+    """Hindsight optimization: recover, mitigate and prevent contingencies (paper Alg. 2)."""
+
+    name = "ho"
+    Options = HOOptions
+    options: HOOptions
+
+    def __init__(self, options: HOOptions | Mapping[str, Any] | None = None) -> None:
+        super().__init__(options)
+        self._pool = SolvePool(self.options.workers)
+        self.reset()
+
+    def reset(self, seed: int = 0) -> None:
+        self._planner: Planner | None = None
+        self._tree: PolicyTree | None = None
+
+    def close(self) -> None:
+        """Stop worker processes."""
+        self._pool.close()
+
+    def decide(self, state: State, domain: Domain, solver: Solver) -> Decision:
+        began = time.perf_counter()
+        planner = self._planner_for(domain, solver)
+        calls0, hits0 = planner.calls, planner.hits
+        tree = self._tree_for(state, domain)
+        run = _Run(self.options, tree, planner, began)
+        if not tree.root.explored:
+            run.recover(tree.root)
+        run.explore()
+        run.exploit()
+        best = tree.best_action()
+        if best is None:
+            raise InvalidActionError(
+                f"search ho: solver {solver.name} found no schedule at t={state.time}"
+            )
+        self._tree = tree
+        stats = {
+            **run.counts,
+            "solver_calls": planner.calls - calls0,
+            "cache_hits": planner.hits - hits0,
+            "tree_states": tree.state_nodes,
+            "tree_actions": tree.action_nodes,
+            "root_actions": len(tree.root.children),
+            "root_costs": sorted(
+                round(a.cost, 3) for a in tree.root.children.values() if a.cost is not None
+            ),
+        }
+        return Decision(best.action, best.cost, stats, time.perf_counter() - began)
+
+    def _planner_for(self, domain: Domain, solver: Solver) -> Planner:
+        p = self._planner
+        if p is None or p.domain is not domain or p.solver is not solver:
+            self._planner = Planner(domain, solver, self.options.time_limit_s, self._pool)
+        return self._planner  # type: ignore[return-value]
+
+    def _tree_for(self, state: State, domain: Domain) -> PolicyTree:
+        old = self._tree
+        if self.options.reuse_tree and old is not None and old.domain is domain:
+            for act in old.root.children.values():
+                node = act.children.get(state)
+                if node is not None and node.explored and not node.dead:
+                    return PolicyTree.rerooted(old, node)
+        return PolicyTree(state, domain)
+
+
+class _Run:
+    """One decision's search: budgets, counters and the three mechanisms."""
+
+    def __init__(self, options: HOOptions, tree: PolicyTree, planner: Planner, began: float):
+        self.o = options
+        self.tree = tree
+        self.planner = planner
+        self.deadline = None if options.max_time_s is None else began + options.max_time_s
+        self.counts = {
+            "iterations": 0,
+            "recovery": 0,
+            "mitigation": 0,
+            "prevention": 0,
+            "trajectories": 0,
+            "merged": 0,
+            "new_actions": 0,
+            "shared_steps": 0,
+        }
+
+    def out_of_time(self) -> bool:
+        return self.deadline is not None and time.perf_counter() > self.deadline
+
+    def explore(self) -> None:
+        """Exploration stage: all three mechanisms per selected contingency state."""
+        o, c = self.o, self.counts
+        wants_m = o.mitigation and o.exploration_calls > 0
+        wants_p = o.prevention and o.exploration_calls > 0
+        while not self.out_of_time():
+            m_left = wants_m and c["mitigation"] < o.exploration_calls
+            p_left = wants_p and c["prevention"] < o.exploration_calls
+            if not (m_left or p_left) or c["recovery"] >= o.exploitation_calls:
+                return
+            node = self.tree.select(o.ucb_c)
+            if node is None:
+                return
+            self.iterate(node, m_left, p_left)
+
+    def exploit(self) -> None:
+        """Exploitation stage: recovery only, until its budget is spent."""
+        if not self.o.recovery:
+            return
+        while self.counts["recovery"] < self.o.exploitation_calls and not self.out_of_time():
+            node = self.tree.select(self.o.ucb_c)
+            if node is None:
+                return
+            self.recover(node)
+
+    def recover(self, node: StateNode) -> None:
+        self.iterate(node, False, False)
+
+    def iterate(self, node: StateNode, mitigate: bool, prevent: bool) -> None:
+        """Determinize the selected state three ways, solve, integrate in a fixed order."""
+        tree, domain = self.tree, self.tree.domain
+        root = tree.root
+        jobs: list[tuple[str, StateNode, Request]] = []
+        if self.o.recovery or node is root:
+            warm = node.parent.schedule if node.parent is not None else None
+            jobs.append(("recovery", node, Request(node.state, warm_start=warm)))
+        if node is not root and (mitigate or prevent):
+            failing = node.failing(domain)
+            best = tree.best_action()
+            warm = best.schedule if best is not None else None
+            if mitigate and failing:
+                jobs.append(("mitigation", root, Request(root.state, failing, warm_start=warm)))
+            forbid = _preventable(root.state, failing) if prevent else frozenset()
+            if forbid:
+                jobs.append(
+                    ("prevention", root, Request(root.state, forbidden=forbid, warm_start=warm))
+                )
+        self.counts["iterations"] += 1
+        if not jobs or all(kind != "recovery" for kind, _, _ in jobs):
+            # nothing will explore this state: take it out of selection
+            tree.mark_dead(node)
+        plans = self.planner.plan_many([r for _, _, r in jobs])
+        for (kind, start, _), plan in zip(jobs, plans, strict=True):
+            self.counts[kind] += 1
+            self._integrate(kind, start, plan)
+
+    def _integrate(self, kind: str, start: StateNode, plan: Plan | None) -> None:
+        if plan is None:
+            if kind == "recovery":
+                self.tree.mark_dead(start)
+            return
+        merged = self.tree.integrate(start, plan.trajectory, plan.schedule)
+        c = self.counts
+        c["trajectories"] += 1
+        c["merged"] += merged.merged
+        c["new_actions"] += merged.new_actions
+        c["shared_steps"] += merged.shared_steps
+
+
+def _preventable(root: State, failing: frozenset[Attempt]) -> frozenset[Attempt]:
+    """Failed attempts another agent could take instead, on tasks not yet started at the root."""
+    problem = root.problem
+    out = set()
+    for task, agent in failing:
+        if task not in problem.task_index or root.of(task).phase is not Phase.PENDING:
+            continue
+        if any(a != agent for a in problem.task(task).durations):
+            out.add((task, agent))
+    return frozenset(out)

@@ -1,0 +1,265 @@
+"""The policy tree of hindsight optimization (paper Sec. VI, Fig. 4, Alg. 2).
+
+State nodes hold MMDP states; action nodes hold the joint actions trajectories
+took there. When a trajectory adds a new (state, action) pair, every possible
+outcome state of that action becomes a child — the one the trajectory reached,
+and the alternative contingency states as unexplored leaves, each with its
+transition probability and its path probability from the root. Costs follow
+the Bellman backup of eq. (15): an action costs the probability-normalised mean
+of its explored children, a state the minimum over its actions, a goal state its
+time (the scenario's makespan).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from hindsched.core.domain import Attempt, Domain
+from hindsched.core.dynamics import Action, Event, apply_action, transitions
+from hindsched.core.schedule import Schedule
+from hindsched.core.state import State
+from hindsched.core.trajectory import Trajectory
+
+__all__ = ["ActionNode", "Integration", "PolicyTree", "StateNode"]
+
+
+class StateNode:
+    """A state reached with probability ``prob`` from its parent action (path: ``path_prob``)."""
+
+    __slots__ = (
+        "best_leaf",
+        "children",
+        "cost",
+        "dead",
+        "events",
+        "parent",
+        "path_prob",
+        "prob",
+        "state",
+        "visits",
+    )
+
+    def __init__(
+        self,
+        state: State,
+        parent: ActionNode | None = None,
+        prob: float = 1.0,
+        events: tuple[Event, ...] = (),
+    ) -> None:
+        self.state = state
+        self.parent = parent
+        self.prob = prob
+        self.path_prob: float = prob * (parent.parent.path_prob if parent is not None else 1.0)
+        self.events = events
+        self.children: dict[Action, ActionNode] = {}
+        self.visits = 0
+        self.cost: float | None = float(state.time) if state.is_goal else None
+        self.dead = False
+        self.best_leaf: StateNode | None = None
+
+    @property
+    def explored(self) -> bool:
+        """Whether a trajectory went through it (goal states count as explored)."""
+        return self.visits > 0 or self.cost is not None or self.dead
+
+    def failing(self, domain: Domain) -> frozenset[Attempt]:
+        """The failed attempts revealed on the path from the root to this node."""
+        found: set[Attempt] = set()
+        node: StateNode | None = self
+        while node is not None and node.parent is not None:
+            before = node.parent.parent.state
+            for e in node.events:
+                if not e.outcome.nominal:
+                    found.update(domain.culprits(before, e.task, e.agent, e.outcome))
+            node = node.parent.parent
+        return frozenset(found)
+
+    def __repr__(self) -> str:
+        return (
+            f"StateNode(t={self.state.time}, p={self.path_prob:.3g}, n={self.visits}, "
+            f"C={self.cost})"
+        )
+
+
+class ActionNode:
+    """A joint action at a state, with its possible outcome states as children."""
+
+    __slots__ = ("action", "best_leaf", "children", "cost", "parent", "schedule", "visits")
+
+    def __init__(self, action: Action, parent: StateNode, schedule: Schedule | None) -> None:
+        self.action = action
+        self.parent = parent
+        self.schedule = schedule
+        self.children: dict[State, StateNode] = {}
+        self.visits = 0
+        self.cost: float | None = None
+        self.best_leaf: StateNode | None = None
+
+
+@dataclass(frozen=True)
+class Integration:
+    """What merging one trajectory did: new action nodes, steps that followed existing
+    nodes, and the goal node it reached."""
+
+    new_actions: int
+    shared_steps: int
+    leaf: StateNode
+
+    @property
+    def merged(self) -> bool:
+        """Whether the whole trajectory already existed in the tree."""
+        return self.new_actions == 0
+
+
+class PolicyTree:
+    """The search tree over one root state."""
+
+    def __init__(self, root: State, domain: Domain) -> None:
+        self.domain = domain
+        self.root = StateNode(root)
+        self.state_nodes = 1
+        self.action_nodes = 0
+
+    @classmethod
+    def rerooted(cls, old: PolicyTree, node: StateNode) -> PolicyTree:
+        """The subtree of ``node`` as a tree of its own (the rest is the past)."""
+        tree = cls.__new__(cls)
+        tree.domain = old.domain
+        tree.root = node
+        node.parent = None
+        tree.state_nodes, tree.action_nodes = _count(node)
+        return tree
+
+    def integrate(
+        self, start: StateNode, trajectory: Trajectory, schedule: Schedule
+    ) -> Integration:
+        """Merge a trajectory that begins at ``start``'s state into the tree (shared prefixes
+        are followed, new pairs expanded) and back the goal's cost up to the root."""
+        node = start
+        visited: list[StateNode | ActionNode] = [node]
+        new = shared = 0
+        for step in trajectory.steps:
+            act = node.children.get(step.action)
+            if act is None:
+                act = self._expand(node, step.action, schedule)
+                new += 1
+            else:
+                shared += 1
+            child = act.children.get(step.next_state)
+            if child is None:  # an outcome transitions() did not list: keep it, weightless
+                child = StateNode(step.next_state, act, 0.0, step.events)
+                act.children[step.next_state] = child
+                self.state_nodes += 1
+            node = child
+            visited += [act, node]
+        up = start.parent
+        while up is not None:  # the ancestors of a recovery start were visited too
+            visited += [up, up.parent]
+            up = up.parent.parent
+        for n in visited:
+            n.visits += 1
+        if node.cost is None:
+            node.cost = float(node.state.time)
+        self.backup(node)
+        return Integration(new, shared, node)
+
+    def _expand(self, node: StateNode, action: Action, schedule: Schedule) -> ActionNode:
+        act = ActionNode(action, node, schedule)
+        node.children[action] = act
+        self.action_nodes += 1
+        started = apply_action(node.state, action, check=False)
+        for tr in transitions(started, self.domain):
+            act.children[tr.state] = StateNode(tr.state, act, tr.probability, tr.events)
+            self.state_nodes += 1
+        return act
+
+    def mark_dead(self, node: StateNode) -> None:
+        """A state the solver found no plan from: never select it again."""
+        node.dead = True
+        self.backup(node)
+
+    def backup(self, node: StateNode) -> None:
+        """Recompute costs and best leaves from ``node`` up to the root (eq. 15)."""
+        current: StateNode | None = node
+        while current is not None:
+            _update_state(current)
+            act = current.parent
+            if act is None:
+                break
+            _update_action(act)
+            current = act.parent
+
+    def select(self, c: float) -> StateNode | None:
+        """SELECTNODE (Alg. 2, lines 19-27): descend by the lower confidence bound at state
+        nodes and toward the most probable unexplored leaf at action nodes; None when
+        every leaf is explored."""
+        v = self.root
+        scale = abs(self.root.cost) if self.root.cost else 1.0
+        while True:
+            if not v.explored:
+                return v
+            options = [a for a in v.children.values() if a.best_leaf is not None]
+            if not options:
+                return None
+            log_n = math.log(max(v.visits, 1))
+            a = min(options, key=lambda a: _lower_bound(a, log_n, c * scale))
+            v = max(a.children.values(), key=_leaf_priority)
+
+    def best_action(self) -> ActionNode | None:
+        """The root action of lowest cost (more visits break ties)."""
+        options = [a for a in self.root.children.values() if a.cost is not None]
+        if not options:
+            return None
+        return min(options, key=lambda a: (a.cost, -a.visits))
+
+
+def _count(node: StateNode) -> tuple[int, int]:
+    states, actions = 1, 0
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        for a in n.children.values():
+            actions += 1
+            states += len(a.children)
+            stack.extend(a.children.values())
+    return states, actions
+
+
+def _lower_bound(a: ActionNode, log_n: float, c: float) -> float:
+    cost = a.cost if a.cost is not None else 0.0
+    return cost - c * math.sqrt(log_n / max(a.visits, 1))
+
+
+def _leaf_priority(child: StateNode) -> float:
+    if not child.explored:
+        return child.path_prob
+    return child.best_leaf.path_prob if child.best_leaf is not None else -1.0
+
+
+def _update_state(node: StateNode) -> None:
+    if node.state.is_goal:
+        node.cost = float(node.state.time)
+    else:
+        costs = [a.cost for a in node.children.values() if a.cost is not None]
+        if costs:
+            node.cost = min(costs)
+    leaves = [a.best_leaf for a in node.children.values() if a.best_leaf is not None]
+    node.best_leaf = max(leaves, key=lambda n: n.path_prob) if leaves else None
+
+
+def _update_action(act: ActionNode) -> None:
+    # eq. (15): the probability-normalised mean over the explored outcome states
+    explored = [(c.prob, c.cost) for c in act.children.values() if c.cost is not None]
+    if explored:
+        weight = math.fsum(p for p, _ in explored)
+        if weight > 0:
+            act.cost = math.fsum(p * cost for p, cost in explored) / weight
+        else:
+            act.cost = math.fsum(cost for _, cost in explored) / len(explored)
+    best: StateNode | None = None
+    for c in act.children.values():
+        candidate = c if not c.explored else c.best_leaf
+        if candidate is not None and (best is None or candidate.path_prob > best.path_prob):
+            best = candidate
+    act.best_leaf = best

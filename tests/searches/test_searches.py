@@ -1,0 +1,129 @@
+"""Behaviour of the high-level searches on tiny problems with known right answers."""
+
+from __future__ import annotations
+
+import pytest
+
+from hindsched.core.domain import Domain, Scenario
+from hindsched.core.dynamics import make_action
+from hindsched.core.model import Task
+from hindsched.core.plugins import registry
+from hindsched.core.scheduling import determinize
+from hindsched.core.simulator import check_execution, simulate
+from hindsched.core.state import State
+from hindsched.searches.ho import HindsightOptimization
+from hindsched.searches.reactive import Reactive
+from hindsched.solvers.cpsat import CpSatSolver
+from searches.toy import Fixable, Stall, mitigation_problem, prevention_problem
+
+from conftest import two_robot_problem
+from reference import optimal_makespan
+
+SEARCH_OPTIONS = {
+    "ho": {"exploration_calls": 6, "exploitation_calls": 12},
+    "mcts": {"iterations": 60},
+    "lookahead": {},
+    "reactive": {},
+}
+
+
+def search(name):
+    return registry()["search"][name].cls(SEARCH_OPTIONS.get(name, {}))
+
+
+def solver():
+    return CpSatSolver({"workers": 1, "time_limit_s": 10})
+
+
+def test_prevention_assigns_the_safe_agent_and_reactive_does_not():
+    problem, domain = prevention_problem(0.3), Stall()
+    root = State.initial(problem)
+    ho = HindsightOptimization(
+        {"exploration_calls": 5, "exploitation_calls": 10, "mitigation": False}
+    )
+    decision = ho.decide(root, domain, solver())
+    assert decision.action == make_action([("X", "R2"), ("Z", "R1")])
+    assert decision.expected_makespan == pytest.approx(11)  # nothing can fail this way
+    assert decision.stats["prevention"] >= 1
+    reactive = Reactive().decide(root, domain, solver())
+    assert reactive.action == make_action([("X", "R1"), ("Z", "R2")])
+
+
+def test_mitigation_schedules_the_risky_task_first_and_reactive_does_not():
+    problem, domain = mitigation_problem(0.3), Fixable()
+    root = State.initial(problem)
+    ho = HindsightOptimization(
+        {"exploration_calls": 5, "exploitation_calls": 10, "prevention": False}
+    )
+    decision = ho.decide(root, domain, solver())
+    assert decision.action == make_action([("tau1", "A1"), ("tau3", "A2")])
+    assert decision.expected_makespan == pytest.approx(21)  # hand calculation in toy.py
+    assert decision.stats["mitigation"] >= 1
+    reactive = Reactive().decide(root, domain, solver())
+    assert reactive.action == make_action([("tau1", "A1"), ("tau2", "A2")])
+    # the alternative HO rejected costs 20 + 10 p in expectation
+    assert sorted(decision.stats["root_costs"]) == pytest.approx([21.0, 23.0])
+
+
+def test_ho_beats_reactive_on_the_mitigation_problem_under_common_random_numbers():
+    problem, domain = mitigation_problem(0.3), Fixable()
+    makespans = {}
+    for name, s in [
+        ("reactive", Reactive()),
+        ("ho", HindsightOptimization({"exploration_calls": 4, "exploitation_calls": 8})),
+    ]:
+        makespans[name] = [
+            simulate(problem, domain, s, solver(), Scenario(i)).makespan for i in range(8)
+        ]
+    assert sum(makespans["ho"]) < sum(makespans["reactive"])
+    assert all(m == 21 for m in makespans["ho"])
+
+
+@pytest.mark.parametrize("name", sorted(SEARCH_OPTIONS))
+def test_without_failures_every_search_reaches_the_deterministic_optimum(name):
+    base = two_robot_problem()
+    problem = base.replace(tasks=tuple(Task(t.id, t.durations) for t in base.tasks))
+    best = optimal_makespan(determinize(State.initial(problem)))
+    result = simulate(problem, Domain(), search(name), solver(), Scenario(0))
+    assert result.makespan == best
+    assert not result.failures
+
+
+def test_search_plugins_are_all_covered_here():
+    assert set(registry()["search"]) >= set(SEARCH_OPTIONS)
+    assert {n for n, i in registry()["search"].items() if i.source == "built-in"} == set(
+        SEARCH_OPTIONS
+    )
+
+
+@pytest.mark.parametrize("name", sorted(SEARCH_OPTIONS))
+@pytest.mark.parametrize("case", ["stall", "fix"])
+def test_searches_only_propose_valid_actions(name, case):
+    # the simulator checks every action (busy, incapable, unmet precedence raise)
+    problem, domain = (
+        (prevention_problem(0.4), Stall())
+        if case == "stall"
+        else (mitigation_problem(0.4), Fixable())
+    )
+    for seed in range(3):
+        result = simulate(problem, domain, search(name), solver(), Scenario(seed))
+        assert result.decisions >= 1
+        assert check_execution(result) == []
+
+
+def test_ho_is_reproducible_and_workers_give_the_serial_result():
+    problem, domain = prevention_problem(0.3), Stall()
+    deterministic = CpSatSolver({"workers": 1, "max_deterministic_time": 1.0, "time_limit_s": 30})
+    options = {"exploration_calls": 4, "exploitation_calls": 8}
+    serial = [
+        HindsightOptimization(options).decide(State.initial(problem), domain, deterministic)
+        for _ in range(2)
+    ]
+    pooled = HindsightOptimization({**options, "workers": 2})
+    try:
+        parallel = pooled.decide(State.initial(problem), domain, deterministic)
+    finally:
+        pooled.close()
+    assert serial[0].action == serial[1].action == parallel.action
+    assert serial[0].expected_makespan == parallel.expected_makespan
+    assert serial[0].stats["root_costs"] == parallel.stats["root_costs"]
