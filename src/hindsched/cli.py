@@ -14,13 +14,13 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from hindsched.core.errors import HindschedError, InputError
-from hindsched.core.model import Problem
 from hindsched.core.plugins import KINDS, get_plugin, registry
-from hindsched.core.problem_file import read_problem, write_atomic
+from hindsched.core.problem_file import write_atomic
 from hindsched.core.schedule import Schedule, check_schedule
 from hindsched.core.scheduling import determinize
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
+from hindsched.instances import load_instance
 
 __all__ = ["load_instance", "main"]
 
@@ -58,19 +58,6 @@ def _seed(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
     return value
-
-
-def load_instance(path: str | Path) -> Problem:
-    """A problem from a ``.fjs`` file or a problem file (``.yaml``, ``.yml``, ``.json``)."""
-    path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix == ".fjs":
-        from hindsched.domains.fjs import read_fjs
-
-        return read_fjs(path)
-    if suffix in (".yaml", ".yml", ".json"):
-        return read_problem(path)
-    raise InputError(f"{path}: unknown instance format (expected .fjs, .yaml, .yml or .json)")
 
 
 def make_solver(name: str, **overrides: Any) -> Solver:
@@ -141,7 +128,7 @@ def cmd_plugins(args: argparse.Namespace) -> int:
 def cmd_plan(args: argparse.Namespace) -> int:
     from hindsched import runs
 
-    setup = runs.prepare(args.config, load_instance)
+    setup = runs.prepare(args.config)
     state = runs.initial_state(setup, args.state)
     out: dict[str, Any] = {
         "problem": setup.problem.name,
@@ -156,55 +143,104 @@ def cmd_plan(args: argparse.Namespace) -> int:
                 search.decide(state, setup.domain, setup.solver)
             )
         finally:
-            runs.close([search])
+            close = getattr(search, "close", None)
+            if close is not None:
+                close()
     _emit(json.dumps(out, indent=2) + "\n", args.output)
     return 0
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from hindsched import runs
-    from hindsched.core.simulator import simulate
+    from hindsched.core.config import load_run_config
+    from hindsched.experiments.config import CaseConfig, ExperimentConfig, resolve_experiment
+    from hindsched.experiments.runner import run_experiment
 
-    setup = runs.prepare(args.config, load_instance)
-    if not setup.searches:
+    loaded = load_run_config(args.config)
+    cfg = loaded.config
+    if not cfg.searches:
         raise InputError(f"{args.config}: name at least one search under 'searches'")
-    sim = setup.config.config.simulation
-    n_runs = args.runs or sim.runs
-    seed = sim.seed if args.seed is None else args.seed
-    scenarios = runs.scenarios(setup, n_runs, seed)
-    out = Path(args.output)
-    path = out / "runs.jsonl"
-    if path.exists() and not args.force:
-        raise InputError(f"{path} exists: choose another --output or pass --force")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        fh = path.open("w", encoding="utf-8")
-    except OSError as err:
-        raise InputError(f"{out}: cannot write: {err.strerror or err}") from None
-    rows = []
-    with fh:
-        for label in setup.searches:
-            search = setup.search(label)
-            try:
-                for i, scenario in enumerate(scenarios):
-                    result = simulate(setup.problem, setup.domain, search, setup.solver, scenario)
-                    row = runs.record(setup, label, i, scenario, result)
-                    runs.write_json_line(fh, row)
-                    rows.append(row)
-                    if not args.quiet:
-                        print(
-                            f"{label} run {i}: makespan {result.makespan}, "
-                            f"{len(result.failures)} failure(s), {result.decisions} decisions, "
-                            f"{row['planning_time_mean_s']:.3f} s/decision",
-                            flush=True,
-                        )
-            finally:
-                runs.close([search])
-    summary = runs.summarize(rows)
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
-    for label, s in summary.items():
+    if cfg.domain is None and cfg.problem is None:
+        raise InputError(f"{args.config}: give a domain or a problem to simulate")
+    case = CaseConfig(label="run", domain=cfg.domain, problem=cfg.problem)
+    experiment = ExperimentConfig(
+        name=Path(args.config).stem, cases=[case], solver=cfg.solver, searches=cfg.searches,
+        runs=args.runs or cfg.simulation.runs,
+        seed=cfg.simulation.seed if args.seed is None else args.seed,
+        scenarios=cfg.simulation.scenarios, executor=cfg.executor,
+    )
+    exp = resolve_experiment(experiment, Path(args.config))
+    summary = run_experiment(exp, Path(args.output), args.resume, args.executor, args.workers,
+                             args.quiet, figures=False, flat=True)
+    for label, s in summary["cases"]["run"]["methods"].items():
         print(f"{label}: mean makespan {s['mean']:.1f} +/- {s['stderr']:.1f} (n={s['n']})")
     return 0
+
+
+def cmd_experiment(args: argparse.Namespace) -> int:
+    from hindsched.experiments.config import load_experiment
+    from hindsched.experiments.runner import run_experiment
+
+    exp = load_experiment(args.config)
+    out = Path(args.output)
+    try:
+        run_experiment(exp, out, args.resume, args.executor, args.workers, args.quiet,
+                       figures=not args.no_figures)
+    except KeyboardInterrupt:
+        sys.stderr.write(f"hindsched: interrupted; finished runs are in {out / 'runs.jsonl'}, "
+                         f"continue with --resume\n")
+        return 130
+    print(f"results in {out}: runs.jsonl, summary.md, summary.csv, summary.json, timing.md"
+          + ("" if args.no_figures else ", makespans.png, gantt-*.png"))
+    return 0
+
+
+def _option_pairs(pairs: Sequence[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` pairs, each value read as YAML (``3``, ``0.5``, ``[0.1, 0.2]``, ``true``)."""
+    import yaml
+
+    options: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, text = pair.partition("=")
+        if not sep or not key.strip():
+            raise InputError(f"--option expects KEY=VALUE, got {pair!r}")
+        try:
+            options[key.strip()] = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise InputError(f"--option {key.strip()}: cannot read value {text!r}") from None
+    return options
+
+
+def cmd_generate(args: argparse.Namespace) -> int:
+    from hindsched.core.problem_file import write_problem
+
+    cls = get_plugin("domain", args.domain)
+    options = _option_pairs(args.option)
+    flags = {
+        "assemblies": args.assemblies,
+        "tasks": args.tasks,
+        "constraint_level": args.constraint_level,
+        "seed": args.seed,
+    }
+    for key, value in flags.items():
+        if value is None:
+            continue
+        if key not in cls.Options.model_fields:
+            raise InputError(f"domain {args.domain} has no option {key}")
+        options[key] = value
+    problem = cls(options).generate()
+    write_problem(problem, args.output)
+    print(
+        f"{args.output}: {problem.name}, {len(problem.agents)} agents, {len(problem.tasks)} tasks"
+    )
+    return 0
+
+
+def _executor_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--resume", action="store_true", help="continue an interrupted run")
+    p.add_argument("--executor", choices=("local", "process", "ray"),
+                   help="where runs execute (default: the config's)")
+    p.add_argument("--workers", type=_count, help="parallel runs (process and ray executors)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -237,9 +273,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--runs", type=_count, help="runs per search (default: the config's)")
     p.add_argument("--seed", type=_seed, help="first scenario seed (default: the config's)")
     p.add_argument("--output", required=True, help="directory for runs.jsonl and summary.json")
-    p.add_argument("--force", action="store_true", help="overwrite an existing runs.jsonl")
-    p.add_argument("--quiet", action="store_true", help="no line per run")
+    _executor_options(p)
     p.set_defaults(run=cmd_simulate)
+
+    p = sub.add_parser("experiment", help="run a grid of simulations and summarise it")
+    p.add_argument("config", help="an experiment configuration (YAML)")
+    p.add_argument("--output", required=True, help="directory for results, summaries, figures")
+    _executor_options(p)
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.set_defaults(run=cmd_experiment)
+
+    p = sub.add_parser("generate", help="write a problem file generated by a domain")
+    p.add_argument("domain", help="domain plugin, e.g. incapacitated or failure_testing")
+    p.add_argument("--assemblies", type=_count, help="assemblies in parallel")
+    p.add_argument("--tasks", type=_count, help="remove random atomic tasks down to N")
+    p.add_argument(
+        "--constraint-level", choices=("low", "medium", "high"), help="sequential lowest groups"
+    )
+    p.add_argument("--seed", type=_seed, help="seed of every random choice (default: 0)")
+    p.add_argument(
+        "-o",
+        "--option",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="any other domain option (repeatable), e.g. -o failure_fraction=0.3",
+    )
+    p.add_argument("--output", required=True, help="the problem file to write (.yaml or .json)")
+    p.set_defaults(run=cmd_generate)
 
     p = sub.add_parser("plugins", help="list registered domains, solvers and searches")
     p.add_argument("--json", action="store_true", help="print JSON")

@@ -31,13 +31,16 @@ __all__ = [
     "ResolvedPlugin",
     "RunConfig",
     "SimulationConfig",
+    "StrictModel",
     "load_run_config",
     "read_yaml",
     "resolve_plugin",
 ]
 
 
-class _Strict(BaseModel):
+class StrictModel(BaseModel):
+    """Base of configuration models: frozen, unknown keys refused."""
+
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
@@ -59,7 +62,7 @@ class PluginSpec(BaseModel):
         return self.label or self.name
 
 
-class SimulationConfig(_Strict):
+class SimulationConfig(StrictModel):
     """How many simulated runs and from which seed (scenario ``i`` uses ``seed + i``)."""
 
     runs: int = Field(default=30, ge=1)
@@ -67,7 +70,7 @@ class SimulationConfig(_Strict):
     scenarios: Literal["random", "predefined"] = "random"
 
 
-class ExecutorConfig(_Strict):
+class ExecutorConfig(StrictModel):
     """Where runs execute."""
 
     name: Literal["local", "process", "ray"] = "local"
@@ -75,7 +78,7 @@ class ExecutorConfig(_Strict):
     address: str | None = None
 
 
-class RunConfig(_Strict):
+class RunConfig(StrictModel):
     """The whole run: a domain and/or a problem file, a solver, searches, simulation, executor.
 
     With a domain only, its generator makes the problem; with a problem file only, the

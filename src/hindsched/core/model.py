@@ -81,14 +81,16 @@ class Problem:
     """A cell: agents, tasks and the HTN ordering them.
 
     ``releases`` holds pairs ``(agent, task)``: the agent may start nothing until
-    that task has ended (an incapacitated robot waiting for its reset).
+    that task has ended (an incapacitated robot waiting for its reset); a triple
+    ``(agent, task, after)`` blocks the agent only from the end of ``after`` (a
+    failure foreseen in hindsight) until ``task`` ends.
     """
 
     name: str
     agents: tuple[Agent, ...]
     tasks: tuple[Task, ...]
     htn: Node
-    releases: tuple[tuple[str, str], ...] = ()
+    releases: tuple[tuple[str, ...], ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "agents", tuple(self.agents))
@@ -103,7 +105,7 @@ class Problem:
         agents: Iterable[Agent],
         tasks: Iterable[Task],
         htn: Node | None = None,
-        releases: Iterable[tuple[str, str]] = (),
+        releases: Iterable[tuple[str, ...]] = (),
     ) -> Problem:
         """A problem; without an HTN all tasks are in parallel."""
         items = tuple(tasks)
@@ -138,9 +140,14 @@ class Problem:
         missing = [t for t in task_ids if t not in placed]
         if missing:
             raise ProblemError(f"htn: task {missing[0]} is not in the htn")
-        for agent, task in self.releases:
-            if agent not in known or task not in tasks:
-                raise ProblemError(f"release ({agent}, {task}): unknown agent or task")
+        for release in self.releases:
+            if len(release) not in (2, 3):
+                raise ProblemError(
+                    f"release {release}: expected [agent, task] or [agent, task, after]"
+                )
+            agent, *rel_tasks = release
+            if agent not in known or any(t not in tasks for t in rel_tasks):
+                raise ProblemError(f"release {list(release)}: unknown agent or task")
 
     # -- lookups (cached: problems are immutable) -------------------------------------------
     @cached_property

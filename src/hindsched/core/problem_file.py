@@ -11,8 +11,9 @@ tasks:
 htn: {seq: [A1.S1.T1, A1.S1.T2]}   # a node is a task id, {seq: [nodes]} or {par: [nodes]}
 ```
 Optional per task: ``kind`` and ``attrs`` (free-form, for domains). Optional at
-the top: ``releases`` (``[[agent, task], ...]``). Without ``htn`` all tasks are in
-parallel.
+the top: ``releases`` (``[[agent, task], ...]``: the agent may start nothing until
+the task has ended; ``[agent, task, after]``: only from the end of ``after`` on).
+Without ``htn`` all tasks are in parallel.
 """
 
 from __future__ import annotations
@@ -57,7 +58,7 @@ class _ProblemIn(_In):
     agents: list[_AgentIn]
     tasks: list[_TaskIn]
     htn: Any = None
-    releases: list[tuple[str, str]] = Field(default_factory=list)
+    releases: list[list[str]] = Field(default_factory=list)
 
 
 def parse_problem(data: Any, where: str = "problem", default_name: str = "problem") -> Problem:
@@ -79,7 +80,11 @@ def parse_problem(data: Any, where: str = "problem", default_name: str = "proble
         tasks = [Task(t.id, t.durations, t.failure, t.kind, _hashable(t.attrs)) for t in spec.tasks]
         htn = Par(tuple(Leaf(t.id) for t in tasks)) if spec.htn is None else parse_htn(spec.htn)
         return Problem(
-            spec.name or default_name, tuple(agents), tuple(tasks), htn, tuple(spec.releases)
+            spec.name or default_name,
+            tuple(agents),
+            tuple(tasks),
+            htn,
+            tuple(tuple(r) for r in spec.releases),
         )
     except ProblemError as err:
         raise ProblemError(f"{where}: {err}") from None

@@ -209,9 +209,31 @@ def check_schedule(problem: SchedulingProblem, schedule: Schedule) -> list[str]:
                     f"{agent} starts {a.task} at {a.start} before its release "
                     f"{release.task} ends at {release.end}"
                 )
+    errors += _block_violations(problem, seen)
     makespan = max((a.end for a in schedule.assignments), default=0)
     if schedule.makespan is not None and schedule.makespan != makespan:
         errors.append(f"stated makespan {schedule.makespan} but tasks end at {makespan}")
+    return errors
+
+
+def _block_violations(problem: SchedulingProblem, by_task: dict[str, Assignment]) -> list[str]:
+    """Tasks an agent runs inside one of its blocks ``[end(after), end(until))``."""
+    errors = []
+    for k, a, u in problem.blocks:
+        agent = problem.agents[k]
+        after, until = by_task.get(problem.tasks[a]), by_task.get(problem.tasks[u])
+        if after is None or until is None:
+            continue
+        for x in by_task.values():
+            if (
+                x.agent == agent
+                and x.task not in (after.task, until.task)
+                and (x.start < until.end and x.end > after.end)
+            ):
+                errors.append(
+                    f"{agent} runs {x.task} [{x.start},{x.end}) while down from the end of "
+                    f"{after.task} ({after.end}) until {until.task} ends ({until.end})"
+                )
     return errors
 
 
@@ -228,19 +250,29 @@ def left_shift(problem: SchedulingProblem, schedule: Schedule) -> Schedule:
     released_at: dict[int, list[int]] = {}
     for k, i in problem.releases:
         released_at.setdefault(k, []).append(i)
+    original = {index[a.task]: a for a in schedule.assignments}
     out = []
     for a in order:
         i = index[a.task]
         k = problem.agent_index[a.agent]
+        # a task that came after a block's end keeps coming after it
+        waits = [
+            u
+            for kk, _, u in problem.blocks
+            if kk == k and u != i and u in original and original[u].end <= a.start
+        ]
         start = max(
             [0, agent_free.get(a.agent, 0)]
             + [end_of[p] for p in problem.predecessors[i] if p in end_of]
             + [end_of[r] for r in released_at.get(k, ()) if r in end_of and r != i]
+            + [end_of[u] for u in waits if u in end_of]
         )
         end = start + (a.end - a.start)
         end_of[i] = end
         agent_free[a.agent] = end
         out.append(Assignment(a.task, a.agent, start, end))
+    if problem.blocks and _block_violations(problem, {x.task: x for x in out}):
+        return schedule  # shifting moved a block's start past a task: keep the original
     return Schedule.from_assignments(
         schedule.status, out, schedule.lower_bound, schedule.solver, schedule.wall_time_s
     )

@@ -30,7 +30,9 @@ class SchedulingProblem:
     ``modes[i]`` lists ``(agent index, duration)`` for task ``i``; ``precedence``
     holds ``(i, j)``: task i ends before task j starts; ``running`` lists tasks that
     must start at 0 (their only mode is the agent doing them, with the remaining
-    time); ``releases`` holds ``(k, i)``: agent k starts nothing before task i ends.
+    time); ``releases`` holds ``(k, i)``: agent k starts nothing before task i ends;
+    ``blocks`` holds ``(k, a, i)``: agent k does nothing between the end of task a and
+    the end of task i (a failure foreseen in hindsight, its recovery pending).
     """
 
     agents: tuple[str, ...]
@@ -39,6 +41,7 @@ class SchedulingProblem:
     precedence: tuple[tuple[int, int], ...] = ()
     running: tuple[int, ...] = ()
     releases: tuple[tuple[int, int], ...] = ()
+    blocks: tuple[tuple[int, int, int], ...] = ()
     name: str = field(default="", compare=False)
     forbidden: tuple[Attempt, ...] = field(default=(), compare=False)
 
@@ -169,14 +172,25 @@ def determinize(
             )
         )
     precedence = tuple((index[a], index[b]) for a, b in problem.edges if a in index and b in index)
-    releases = tuple((agent_index[a], index[t]) for a, t in problem.releases if t in index)
+    releases: list[tuple[int, int]] = []
+    blocks: list[tuple[int, int, int]] = []
+    for release in problem.releases:
+        agent, until, after = release[0], release[1], release[2:]
+        if until not in index:
+            continue  # the release task is done: the agent is free
+        pending_after = [a for a in after if a in index]
+        if pending_after:
+            blocks.append((agent_index[agent], index[pending_after[0]], index[until]))
+        else:
+            releases.append((agent_index[agent], index[until]))
     return SchedulingProblem(
         agents=agents,
         tasks=tuple(ids),
         modes=tuple(modes),
         precedence=precedence,
         running=tuple(running),
-        releases=releases,
+        releases=tuple(releases),
+        blocks=tuple(blocks),
         name=problem.name,
         forbidden=tuple(sorted(forbidden)),
     )

@@ -119,7 +119,7 @@ def simulate(
         if state.problem.releases != before:
             known = set(before)
             result.releases += [
-                (a, t, state.time) for a, t in state.problem.releases if (a, t) not in known
+                (r[0], r[1], state.time) for r in state.problem.releases if r not in known
             ]
     else:
         raise InvalidActionError(f"simulation did not finish within {max_steps} steps")
@@ -179,7 +179,11 @@ def check_execution(result: RunResult) -> list[str]:
         for x, y in itertools.pairwise(items):
             if y.start < x.end:
                 errors.append(f"{agent} overlaps {x.task} and {y.task}")
+    after_of = {(r[0], r[1]): r[2] for r in problem.releases if len(r) == 3}
     for agent, task, since in result.releases:
+        after = done.get(after_of.get((agent, task), ""))
+        if after is not None:
+            since = max(since, after.end)
         release = done.get(task)
         until = release.end if release is not None else result.makespan
         for e in by_agent.get(agent, []):

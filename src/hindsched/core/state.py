@@ -111,8 +111,8 @@ class State:
     @cached_property
     def _agent_status(self) -> dict[str, AgentStatus]:
         status = {a.id: AgentStatus.IDLE for a in self.problem.agents}
-        for agent, task in self.problem.releases:
-            if not self.is_done(task):
+        for agent, task, *after in self.problem.releases:
+            if not self.is_done(task) and all(self.is_done(a) for a in after):
                 status[agent] = AgentStatus.UNAVAILABLE
         for _, agent, _ in self.running:
             status[agent] = AgentStatus.BUSY

@@ -1,0 +1,159 @@
+"""Experiment configurations: cases (a domain, a problem file, or both) x searches x runs.
+
+```yaml
+name: table2
+solver: {name: cpsat, time_limit_s: 5, workers: 1, max_deterministic_time: 2}
+cases:
+  - {label: "26", domain: {name: incapacitated, assemblies: 1, seed: 11}}
+  - {label: "52", domain: {name: incapacitated, assemblies: 2, seed: 11}}
+searches: [{name: reactive}, {name: mcts}, {name: lookahead}, {name: ho}]
+runs: 30
+seed: 0
+paper: {"26": {reactive: 264, mcts: 245, lookahead: 237, ho: 231}}
+```
+Every plugin's options are validated when the file is read; the config hash
+(everything that changes results) guards resumed output directories.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import Field, ValidationError, model_validator
+
+from hindsched.core.config import (
+    ExecutorConfig,
+    PluginSpec,
+    ResolvedPlugin,
+    StrictModel,
+    read_yaml,
+    resolve_plugin,
+)
+from hindsched.core.errors import ConfigError, HindschedError
+from hindsched.core.options import format_validation_error
+
+__all__ = [
+    "CaseConfig",
+    "Experiment",
+    "ExperimentConfig",
+    "load_experiment",
+    "resolve_experiment",
+]
+
+
+class CaseConfig(StrictModel):
+    """One problem of the grid: a domain's generated instance and/or a problem file."""
+
+    label: str
+    domain: PluginSpec | None = None
+    problem: str | None = None
+    runs: int | None = Field(default=None, ge=1)
+    scenarios: Literal["random", "predefined"] | None = None
+
+    @model_validator(mode="after")
+    def _source(self) -> CaseConfig:
+        if self.domain is None and self.problem is None:
+            raise ValueError(f"case {self.label}: give a domain or a problem")
+        return self
+
+
+class ExperimentConfig(StrictModel):
+    """A grid of simulated runs and how to report it."""
+
+    name: str
+    description: str = ""
+    cases: list[CaseConfig] = Field(min_length=1)
+    solver: PluginSpec = PluginSpec(name="cpsat")
+    searches: list[PluginSpec] = Field(min_length=1)
+    runs: int = Field(default=30, ge=1)
+    seed: int = Field(default=0, ge=0)
+    scenarios: Literal["random", "predefined"] = "random"
+    proposed: str = "ho"
+    paper: dict[str, dict[str, float]] = Field(default_factory=dict)
+    executor: ExecutorConfig = Field(default_factory=ExecutorConfig)
+    gantt: list[str] = Field(default_factory=lambda: ["reactive", "ho"])
+
+    @model_validator(mode="after")
+    def _unique(self) -> ExperimentConfig:
+        labels = [c.label for c in self.cases]
+        for i, label in enumerate(labels):
+            if label in labels[:i]:
+                raise ValueError(f"case label '{label}' appears twice")
+        titles = [s.title for s in self.searches]
+        for i, title in enumerate(titles):
+            if title in titles[:i]:
+                raise ValueError(f"search '{title}' appears twice; give one a distinct label")
+        return self
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A validated experiment with its plugins resolved and its hash."""
+
+    path: Path
+    config: ExperimentConfig
+    solver: ResolvedPlugin
+    searches: tuple[ResolvedPlugin, ...]
+    domains: dict[str, ResolvedPlugin | None]
+    problems: dict[str, Path | None]
+    hash: str
+
+    def runs_of(self, case: CaseConfig) -> int:
+        """How many scenarios a case runs."""
+        return case.runs or self.config.runs
+
+    def scenarios_of(self, case: CaseConfig) -> str:
+        """Random or predefined scenarios for a case."""
+        return case.scenarios or self.config.scenarios
+
+
+def load_experiment(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Experiment:
+    """Read, validate and resolve an experiment file (``overrides`` replace top-level keys)."""
+    path = Path(path)
+    raw = read_yaml(path)
+    if not isinstance(raw, Mapping):
+        raise ConfigError(f"{path}: an experiment configuration is a mapping of keys")
+    data = {**raw, **(overrides or {})}
+    try:
+        config = ExperimentConfig.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(f"{path}: {format_validation_error(err)}") from None
+    return resolve_experiment(config, path)
+
+
+def resolve_experiment(config: ExperimentConfig, path: Path) -> Experiment:
+    """Resolve a validated configuration's plugins (files relative to ``path``'s folder)."""
+    try:
+        solver = resolve_plugin("solver", config.solver, "solver")
+        searches = tuple(
+            resolve_plugin("search", s, f"searches[{i}]") for i, s in enumerate(config.searches)
+        )
+        domains = {
+            c.label: None
+            if c.domain is None
+            else resolve_plugin("domain", c.domain, f"cases[{i}].domain")
+            for i, c in enumerate(config.cases)
+        }
+    except HindschedError as err:
+        raise ConfigError(f"{path}: {err}") from None
+    problems = {
+        c.label: None if c.problem is None else (path.parent / c.problem).resolve()
+        for c in config.cases
+    }
+    for label, p in problems.items():
+        if p is not None and not p.exists():
+            raise ConfigError(f"{path}: case {label}: problem file {p} does not exist")
+    return Experiment(path, config, solver, searches, domains, problems, _hash(config, problems))
+
+
+def _hash(config: ExperimentConfig, problems: Mapping[str, Path | None]) -> str:
+    """A digest of everything that changes results (not the executor or the report)."""
+    data = config.model_dump(mode="json", exclude={"executor", "description", "paper", "gantt"})
+    files = {label: p.read_text(encoding="utf-8") for label, p in problems.items() if p}
+    text = json.dumps({"config": data, "files": files}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -1,0 +1,86 @@
+"""Where runs execute: in this process, in worker processes, or on a Ray cluster.
+
+Each executor yields records as runs finish. Every run is a pure function of
+its spec (seeded scenario, call- or iteration-bounded searches, and a solver
+with a deterministic work limit), so every executor gives the same records.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Any
+
+from hindsched.core.errors import ConfigError, SolverUnavailableError
+from hindsched.experiments.specs import RunSpec, execute
+
+__all__ = ["EXECUTORS", "run"]
+
+EXECUTORS = ("local", "process", "ray")
+
+
+def run(
+    specs: Sequence[RunSpec], executor: str, workers: int, address: str | None = None
+) -> Iterator[dict[str, Any]]:
+    """Execute ``specs`` and yield their records in the order they finish."""
+    if executor == "local" or not specs:
+        for spec in specs:
+            yield execute(spec)
+    elif executor == "process":
+        yield from _processes(specs, workers)
+    elif executor == "ray":
+        yield from _ray(specs, workers, address)
+    else:
+        raise ConfigError(f"unknown executor '{executor}'; known: {', '.join(EXECUTORS)}")
+
+
+def _processes(specs: Sequence[RunSpec], workers: int) -> Iterator[dict[str, Any]]:
+    context = multiprocessing.get_context("spawn")
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    try:
+        pending: set[Future[dict[str, Any]]] = set()
+        queue = list(specs)
+        while queue or pending:
+            while queue and len(pending) < 2 * workers:  # a short queue: Ctrl-C stops fast
+                pending.add(pool.submit(execute, queue.pop(0)))
+            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in finished:
+                yield future.result()
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _ray(specs: Sequence[RunSpec], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+    try:
+        import ray
+    except ImportError:
+        raise SolverUnavailableError(
+            "executor ray needs Ray: pip install 'hindsched[ray]'"
+        ) from None
+    started = not ray.is_initialized()
+    if started:
+        options: dict[str, Any] = {
+            "address": address,
+            "include_dashboard": False,
+            "log_to_driver": False,
+            "configure_logging": False,
+        }
+        if address is None:
+            options["num_cpus"] = workers
+        ray.init(**options)
+    remote = ray.remote(num_cpus=1)(execute)
+    refs: list[Any] = []
+    try:
+        queue = list(specs)
+        while queue or refs:
+            while queue and len(refs) < 2 * workers:
+                refs.append(remote.remote(queue.pop(0)))
+            done, refs = ray.wait(refs, num_returns=1)
+            for ref in done:
+                yield ray.get(ref)
+    finally:
+        for ref in refs:
+            ray.cancel(ref, force=True)
+        if started:
+            ray.shutdown()
