@@ -1,0 +1,232 @@
+"""The `incapacitated` domain (paper Sec. III-D, VII-C, Fig. 6a and 7).
+
+Four robots and a human work on the assembly template (26 tasks per assembly).
+Per assembly, 4 tasks are human-only and 4 robot tasks can fail, each with a
+failure probability drawn uniformly in [0.10, 0.20]. A robot that fails a task
+fails *early* — at ``failure_fraction`` of the nominal duration — and is
+incapacitated: it may start nothing until a human has reset it. The
+contingency function F replaces the failed task ``t`` in the HTN by
+``seq(t, t/recover, t/redo)``: a human-only recovery task, then a redo copy of
+``t`` before ``t``'s successors, and adds the release pair
+``(robot, t/recover)`` — the robot is available again when the recovery ends.
+A redo can fail again and then nests (``t/redo/recover``, ``t/redo/redo``).
+
+Choices where the paper is vague (each an option):
+
+- the failable tasks are robot tasks a human can do too (``failable_shared``),
+  so that prevention — giving the task to the human — is possible; the other
+  robot tasks are shared with the human with probability ``shared_fraction``;
+- each robot task belongs to one robot drawn at random (1-2 agents per task);
+- the recovery takes a human ``human_factor`` times a base duration drawn per
+  failable task in ``recovery_range`` (default: the template's duration range);
+  it is stored in the task's ``attrs["recovery"]`` so F is a function of the problem;
+- a redo has the failed task's agents, durations and failure odds
+  (``redo_can_fail: false`` makes redos safe);
+- the recovery can be done by any human except the failed agent.
+
+Mitigation knowing a failure in hindsight (``anticipate``) adds the recovery
+and the redo but not the release pair: a release blocks its agent from time 0,
+which would also forbid the failing attempt itself, so the anticipated problem
+is optimistic about the robot's idle time (replaying a schedule applies the real
+contingency, release included).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Annotated, Any, ClassVar
+
+from pydantic import Field, model_validator
+from pydantic_core import PydanticCustomError
+
+from hindsched.core.domain import FAILURE, Attempt, Outcome
+from hindsched.core.errors import ProblemError
+from hindsched.core.htn import Leaf, Seq, replace_leaf
+from hindsched.core.model import Problem, Task
+from hindsched.core.options import PluginOptions
+from hindsched.core.state import SUCCESS, State
+from hindsched.domains.assembly import (
+    AssemblyDomain,
+    TeamOptions,
+    build_template,
+    human_duration,
+    pick_positions,
+    problem_name,
+    robot_human_durations,
+    round_half_up,
+    stage_rng,
+    team,
+)
+
+__all__ = ["IncapacitatedDomain", "IncapacitatedOptions"]
+
+Probability = Annotated[float, Field(ge=0.0, le=1.0)]
+RECOVERY, REDO = "recovery", "redo"
+_CACHE_SIZE = 4096
+
+
+class IncapacitatedOptions(TeamOptions):
+    """Options of the incapacitated-robot domain."""
+
+    failable: int = Field(default=4, ge=0, description="robot tasks per assembly that can fail")
+    failure_range: tuple[Probability, Probability] = Field(
+        default=(0.10, 0.20), description="failure probability of a failable task, uniform"
+    )
+    failure_fraction: float = Field(
+        default=0.5, gt=0, le=1, description="a failure ends at this share of the duration"
+    )
+    failable_shared: bool = Field(default=True, description="a human can do failable tasks too")
+    recovery_range: tuple[int, int] | None = Field(
+        default=None, description="base duration range of a recovery (default: the template's)"
+    )
+    redo_can_fail: bool = Field(default=True, description="a redo fails like the original")
+
+    def designated_per_assembly(self) -> int:
+        return self.human_only + self.failable
+
+    @model_validator(mode="after")
+    def _ranges(self) -> IncapacitatedOptions:
+        lo, hi = self.failure_range
+        if lo > hi:
+            raise PydanticCustomError(
+                "range", "failure_range [{lo}, {hi}] is empty", {"lo": lo, "hi": hi}
+            )
+        if self.recovery_range is not None:
+            a, b = self.recovery_range
+            if not 1 <= a <= b:
+                raise PydanticCustomError(
+                    "range",
+                    "recovery_range [{a}, {b}] must have 1 <= low <= high",
+                    {"a": a, "b": b},
+                )
+        return self
+
+
+class IncapacitatedDomain(AssemblyDomain):
+    """Robots fail early, are incapacitated until a human resets them (Sec. VII-C)."""
+
+    name: ClassVar[str] = "incapacitated"
+    Options: ClassVar[type[PluginOptions]] = IncapacitatedOptions
+    options: IncapacitatedOptions
+
+    def __init__(self, options: PluginOptions | Mapping[str, Any] | None = None) -> None:
+        super().__init__(options)
+        self._contingencies: dict[tuple[Problem, str, str, bool], Problem] = {}
+
+    def __getstate__(self) -> dict[str, object]:
+        return {**self.__dict__, "_contingencies": {}}
+
+    # -- instances ----------------------------------------------------------------------------
+    def generate(self, seed: int | None = None) -> Problem:
+        """A problem for these options; ``seed`` overrides the options' seed."""
+        opts = self.options if seed is None else self.options.model_copy(update={"seed": seed})
+        template = build_template(opts, opts.min_tasks_per_assembly())
+        agents, robots, humans = team(opts.robots, opts.humans)
+        team_rng, fail_rng = stage_rng(opts.seed, "team"), stage_rng(opts.seed, "failure")
+        lo, hi = opts.failure_range
+        rec_lo, rec_hi = opts.recovery_range or (opts.min_duration, opts.max_duration)
+        tasks = []
+        for members in template.by_assembly().values():
+            human_only = pick_positions(team_rng, len(members), opts.human_only)
+            failable = pick_positions(team_rng, len(members), opts.failable, human_only)
+            for i, t in enumerate(members):
+                shared = bool(team_rng.random() < opts.shared_fraction)
+                robot = robots[int(team_rng.integers(len(robots)))]
+                attrs = t.attrs()
+                failure = {}
+                if i in failable:
+                    shared = shared or opts.failable_shared
+                    failure = {robot: round(float(fail_rng.uniform(lo, hi)), 4)}
+                    base = int(fail_rng.integers(rec_lo, rec_hi + 1))
+                    attrs["recovery"] = human_duration(base, opts.human_factor)
+                durations = robot_human_durations(
+                    t, i in human_only, shared, robot, humans, opts.human_factor
+                )
+                tasks.append(Task(t.id, durations, failure, kind=t.kind, attrs=attrs))
+        return Problem(problem_name(self.name, opts), agents, tuple(tasks), template.htn)
+
+    # -- T(s_tau, a, s'_tau) ------------------------------------------------------------------
+    def failure_duration(self, duration: int) -> int:
+        """When a failure ends: ``failure_fraction`` of the nominal duration, at least 1."""
+        if duration <= 0:
+            return duration
+        return min(duration, max(1, round_half_up(self.options.failure_fraction * duration)))
+
+    def outcomes(self, state: State, task: str, agent: str) -> tuple[Outcome, ...]:
+        """Nominal success, or an early failure with the agent's failure probability."""
+        t = state.problem.task(task)
+        d = t.durations[agent]
+        p = t.failure_prob(agent)
+        if p <= 0.0:
+            return (Outcome(SUCCESS, 1.0, d),)
+        if p >= 1.0:
+            return (Outcome(FAILURE, 1.0, self.failure_duration(d)),)
+        return (Outcome(SUCCESS, 1.0 - p, d), Outcome(FAILURE, p, self.failure_duration(d)))
+
+    # -- F(tau, T, HTN) -----------------------------------------------------------------------
+    def contingency(self, state: State, task: str, agent: str, outcome: Outcome) -> Problem:
+        """Fig. 6a: ``seq(t, t/recover, t/redo)`` in place of ``t``; ``agent`` released by the
+        recovery."""
+        if outcome.nominal:
+            return state.problem
+        return self._contingent(state.problem, task, agent, release=True)
+
+    def anticipate(self, state: State, failing: Iterable[Attempt]) -> Problem:
+        """The recoveries and redos ``failing`` attempts will need, without release pairs
+        (see the module docstring)."""
+        current = state
+        for task, agent in sorted(failing):
+            problem = current.problem
+            if (
+                task not in problem.task_index
+                or current.is_done(task)
+                or f"{task}/redo" in problem.task_index
+            ):
+                continue
+            if self.planned_outcome(current, task, agent, frozenset({(task, agent)})).nominal:
+                continue
+            current = current.with_problem(self._contingent(problem, task, agent, release=False))
+        return current.problem
+
+    def _contingent(self, problem: Problem, task: str, agent: str, release: bool) -> Problem:
+        key = (problem, task, agent, release)
+        cached = self._contingencies.get(key)
+        if cached is not None:
+            return cached
+        recover_id = f"{task}/recover"
+        if recover_id in problem.task_index:  # anticipated already: only the release is missing
+            pair = (agent, recover_id)
+            if not release or pair in problem.releases:
+                return problem
+            return problem.replace(releases=(*problem.releases, pair))
+        t = problem.task(task)
+        recover = Task(
+            recover_id,
+            self._recovery_durations(problem, t, agent),
+            kind=RECOVERY,
+            attrs={**_assembly_of(t), "origin": task},
+        )
+        failure = t.failure if self.options.redo_can_fail else {}
+        redo = Task(f"{task}/redo", t.durations, failure, REDO, {**t.attrs, "origin": task})
+        htn = replace_leaf(problem.htn, task, Seq((Leaf(task), Leaf(recover.id), Leaf(redo.id))))
+        releases = (*problem.releases, (agent, recover.id)) if release else problem.releases
+        result = problem.replace(tasks=(*problem.tasks, recover, redo), htn=htn, releases=releases)
+        if len(self._contingencies) >= _CACHE_SIZE:
+            self._contingencies.clear()
+        self._contingencies[key] = result
+        return result
+
+    def _recovery_durations(self, problem: Problem, t: Task, agent: str) -> dict[str, int]:
+        humans = [a.id for a in problem.agents if a.kind == "human" and a.id != agent]
+        if not humans:
+            raise ProblemError(f"task {t.id}: no human other than {agent} to recover {agent}")
+        duration = t.attrs.get("recovery")
+        if not isinstance(duration, int):
+            opts = self.options
+            base = round_half_up((opts.min_duration + opts.max_duration) / 2)
+            duration = human_duration(base, opts.human_factor)
+        return {h: duration for h in humans}
+
+
+def _assembly_of(t: Task) -> dict[str, object]:
+    return {"assembly": t.attrs["assembly"]} if "assembly" in t.attrs else {}
