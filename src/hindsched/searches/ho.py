@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import Field
 
@@ -31,7 +31,7 @@ from hindsched.core.solver import Solver
 from hindsched.core.state import Phase, State
 from hindsched.searches.parallel import SolvePool
 from hindsched.searches.planner import Plan, Planner, Request
-from hindsched.searches.tree import PolicyTree, StateNode
+from hindsched.searches.tree import ActionNode, PolicyTree, StateNode
 
 __all__ = ["HOOptions", "HindsightOptimization"]
 
@@ -61,6 +61,16 @@ class HOOptions(PluginOptions):
     )
     reuse_tree: bool = Field(
         default=False, description="keep the subtree of the state reached at the next decision"
+    )
+    switch_margin: float = Field(
+        default=0.0,
+        ge=0,
+        lt=1,
+        description="keep the optimistic plan's action unless another is cheaper by this share",
+    )
+    backup: Literal["min", "visits"] = Field(
+        default="min",
+        description="a state's cost: min over actions (eq. 15) or its most visited action's",
     )
 
 
@@ -99,6 +109,7 @@ class HindsightOptimization(Search):
             raise InvalidActionError(
                 f"search ho: solver {solver.name} found no schedule at t={state.time}"
             )
+        best = self._keep_optimistic(tree, planner, best)
         self._tree = tree
         stats = {
             **run.counts,
@@ -113,6 +124,21 @@ class HindsightOptimization(Search):
         }
         return Decision(best.action, best.cost, stats, time.perf_counter() - began)
 
+    def _keep_optimistic(self, tree: PolicyTree, planner: Planner, best: ActionNode) -> ActionNode:
+        """The optimistic plan's action unless ``best`` beats it by the switch margin."""
+        if self.options.switch_margin <= 0:
+            return best
+        plan = planner.plan(tree.root.state)
+        if plan is None or not plan.trajectory.steps:
+            return best
+        optimistic = tree.root.children.get(plan.trajectory.actions[0])
+        if optimistic is None or optimistic.cost is None or optimistic is best:
+            return best
+        assert best.cost is not None
+        return (
+            best if best.cost < optimistic.cost * (1 - self.options.switch_margin) else optimistic
+        )
+
     def _planner_for(self, domain: Domain, solver: Solver) -> Planner:
         p = self._planner
         if p is None or p.domain is not domain or p.solver is not solver:
@@ -126,7 +152,7 @@ class HindsightOptimization(Search):
                 node = act.children.get(state)
                 if node is not None and node.explored and not node.dead:
                     return PolicyTree.rerooted(old, node)
-        return PolicyTree(state, domain)
+        return PolicyTree(state, domain, self.options.backup)
 
 
 class _Run:

@@ -115,8 +115,9 @@ class Integration:
 class PolicyTree:
     """The search tree over one root state."""
 
-    def __init__(self, root: State, domain: Domain) -> None:
+    def __init__(self, root: State, domain: Domain, backup: str = "min") -> None:
         self.domain = domain
+        self.backup_rule = backup
         self.root = StateNode(root)
         self.state_nodes = 1
         self.action_nodes = 0
@@ -126,6 +127,7 @@ class PolicyTree:
         """The subtree of ``node`` as a tree of its own (the rest is the past)."""
         tree = cls.__new__(cls)
         tree.domain = old.domain
+        tree.backup_rule = old.backup_rule
         tree.root = node
         node.parent = None
         tree.state_nodes, tree.action_nodes = _count(node)
@@ -183,7 +185,7 @@ class PolicyTree:
         """Recompute costs and best leaves from ``node`` up to the root (eq. 15)."""
         current: StateNode | None = node
         while current is not None:
-            _update_state(current)
+            _update_state(current, self.backup_rule)
             act = current.parent
             if act is None:
                 break
@@ -237,13 +239,16 @@ def _leaf_priority(child: StateNode) -> float:
     return child.best_leaf.path_prob if child.best_leaf is not None else -1.0
 
 
-def _update_state(node: StateNode) -> None:
+def _update_state(node: StateNode, backup: str) -> None:
     if node.state.is_goal:
         node.cost = float(node.state.time)
     else:
-        costs = [a.cost for a in node.children.values() if a.cost is not None]
-        if costs:
-            node.cost = min(costs)
+        acts = [a for a in node.children.values() if a.cost is not None]
+        if acts and backup == "visits" and node.parent is not None:
+            # the action explored most: less optimistic than a minimum over noisy estimates
+            node.cost = max(acts, key=lambda a: (a.visits, -a.cost)).cost  # type: ignore[operator]
+        elif acts:
+            node.cost = min(a.cost for a in acts)  # type: ignore[type-var]
     leaves = [a.best_leaf for a in node.children.values() if a.best_leaf is not None]
     node.best_leaf = max(leaves, key=lambda n: n.path_prob) if leaves else None
 

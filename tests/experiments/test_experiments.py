@@ -1,0 +1,201 @@
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from hindsched.core.errors import ConfigError, InputError
+from hindsched.experiments import executors
+from hindsched.experiments.config import load_experiment
+from hindsched.experiments.runner import run_experiment
+from hindsched.experiments.specs import expand, key_of
+
+from conftest import DATA
+
+CONFIG = DATA / "small-experiment.yaml"
+
+
+def rows(directory: Path) -> list[dict]:
+    return [json.loads(x) for x in (directory / "runs.jsonl").read_text().splitlines() if x]
+
+
+def outcome(row: dict) -> dict:
+    """A record without its wall-clock fields."""
+    return {k: v for k, v in row.items() if not k.startswith("planning_time")}
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exp") / "full"
+    run_experiment(load_experiment(CONFIG), out, quiet=True)
+    return out
+
+
+def test_an_experiment_writes_results_summaries_and_figures(finished):
+    names = {p.name for p in finished.iterdir()}
+    assert {
+        "runs.jsonl",
+        "summary.md",
+        "summary.csv",
+        "summary.json",
+        "timing.md",
+        "makespans.png",
+    } <= names
+    assert any(n.startswith("gantt-cell-run") for n in names)
+    data = rows(finished)
+    assert len(data) == (3 + 2) * 2
+    assert {"domain", "tasks", "method", "run", "seed", "makespan"} <= set(data[0])
+    summary = json.loads((finished / "summary.json").read_text())
+    cell = summary["cases"]["cell"]
+    assert cell["methods"]["reactive"]["n"] == 3
+    assert cell["paper_improvement"]["reactive"] == pytest.approx(10.0)
+    md = (finished / "summary.md").read_text()
+    assert "(paper 100)" in md and "Improvement of ho" in md
+
+
+def test_every_run_is_a_valid_execution(finished):
+    for r in rows(finished):
+        ends = [e[3] for e in r["schedule"]]
+        assert max(ends) == r["makespan"]
+
+
+def test_resume_after_an_interruption_repeats_nothing_and_summarises_the_same(
+    finished, tmp_path, monkeypatch
+):
+    out = tmp_path / "resumed"
+    real = executors.run
+    calls = []
+
+    def interrupted(specs, *args, **kwargs):
+        for row in real(specs, *args, **kwargs):
+            calls.append(row)
+            yield row
+            if len(calls) == 4:
+                raise KeyboardInterrupt
+
+    monkeypatch.setattr(executors, "run", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        run_experiment(load_experiment(CONFIG), out, quiet=True)
+    assert len(rows(out)) == 4
+    monkeypatch.setattr(executors, "run", real)
+    with pytest.raises(InputError, match="pass --resume"):
+        run_experiment(load_experiment(CONFIG), out, quiet=True)
+    run_experiment(load_experiment(CONFIG), out, resume=True, quiet=True)
+    data = rows(out)
+    assert len(data) == 10 and len({key_of(r) for r in data}) == 10
+    assert (out / "summary.csv").read_text() == (finished / "summary.csv").read_text()
+    assert (out / "summary.md").read_text() == (finished / "summary.md").read_text()
+
+
+def test_a_half_written_last_line_is_dropped_on_resume(finished, tmp_path):
+    out = tmp_path / "torn"
+    out.mkdir()
+    lines = (finished / "runs.jsonl").read_text().splitlines()
+    (out / "runs.jsonl").write_text("\n".join(lines[:3]) + "\n" + lines[3][:40])
+    run_experiment(load_experiment(CONFIG), out, resume=True, quiet=True, figures=False)
+    assert sorted(map(key_of, rows(out))) == sorted(map(key_of, rows(finished)))
+
+
+def test_a_changed_config_is_refused(finished, tmp_path):
+    out = tmp_path / "changed"
+    shutil.copytree(finished, out)
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(
+        CONFIG.read_text()
+        .replace("seed: 5", "seed: 6")
+        .replace("../../examples", str(Path(CONFIG).parents[2] / "examples"))
+    )
+    with pytest.raises(InputError, match="different configuration"):
+        run_experiment(load_experiment(changed), out, resume=True, quiet=True)
+
+
+def test_process_executor_gives_the_same_records(finished, tmp_path):
+    out = tmp_path / "processes"
+    run_experiment(
+        load_experiment(CONFIG), out, executor="process", workers=2, quiet=True, figures=False
+    )
+    ours = sorted(map(outcome, rows(out)), key=key_of)
+    theirs = sorted(map(outcome, rows(finished)), key=key_of)
+    assert ours == theirs
+
+
+def test_ray_executor_gives_the_same_records(finished, tmp_path):
+    pytest.importorskip("ray")
+    out = tmp_path / "ray"
+    run_experiment(
+        load_experiment(CONFIG), out, executor="ray", workers=2, quiet=True, figures=False
+    )
+    assert sorted(map(outcome, rows(out)), key=key_of) == sorted(
+        map(outcome, rows(finished)), key=key_of
+    )
+
+
+def test_specs_are_in_a_fixed_order_and_seeded():
+    specs = expand(load_experiment(CONFIG))
+    assert [s.key for s in specs][:3] == [
+        ("cell", "reactive", 0),
+        ("cell", "reactive", 1),
+        ("cell", "reactive", 2),
+    ]
+    assert [s.scenario.seed for s in specs[:3]] == [5, 6, 7]
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (("runs: 3", "runs: 0"), "runs: Input should be greater than or equal to 1"),
+        (("{name: reactive}", "{name: reactiv}"), "unknown search 'reactiv'"),
+        (("{name: reactive}", "{name: ho}"), "'ho' appears twice"),
+        (("exploration_calls: 2", "exploration_calls: -2"), "exploration_calls"),
+        (("label: cell-fails-more", "label: cell"), "case label 'cell' appears twice"),
+        (("seed: 5", "sed: 5"), "sed: unknown key"),
+    ],
+)
+def test_bad_experiment_configs_are_one_line(tmp_path, change, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        CONFIG.read_text()
+        .replace(*change, 1)
+        .replace("../../examples", str(Path(CONFIG).parents[2] / "examples"))
+    )
+    with pytest.raises(ConfigError, match=message) as info:
+        load_experiment(path)
+    assert "\n" not in str(info.value)
+
+
+def test_killing_the_command_then_resuming_completes(tmp_path):
+    out = tmp_path / "killed"
+    cmd = [
+        sys.executable,
+        "-m",
+        "hindsched",
+        "experiment",
+        str(CONFIG),
+        "--output",
+        str(out),
+        "--no-figures",
+    ]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if (out / "runs.jsonl").exists() and len(rows(out)) >= 2:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "continue with --resume" in err
+    stored = len(rows(out))
+    assert 2 <= stored < 10
+    done = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    data = rows(out)
+    assert len(data) == 10 and len({key_of(r) for r in data}) == 10
+    assert os.path.exists(out / "summary.md")
