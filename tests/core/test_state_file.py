@@ -6,7 +6,6 @@ from hindsched.core.domain import Domain
 from hindsched.core.errors import InputError, ProblemError
 from hindsched.core.state import AgentStatus, Phase
 from hindsched.core.state_file import parse_state
-
 from searches.toy import Stall, prevention_problem
 
 

@@ -194,7 +194,7 @@ def test_killing_the_command_then_resuming_completes(tmp_path):
     assert "continue with --resume" in err
     stored = len(rows(out))
     assert 2 <= stored < 10
-    done = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
+    done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     data = rows(out)
     assert len(data) == 10 and len({key_of(r) for r in data}) == 10
