@@ -54,11 +54,18 @@ class CaseConfig(StrictModel):
     problem: str | None = None
     runs: int | None = Field(default=None, ge=1)
     scenarios: Literal["random", "predefined"] | None = None
+    instances: int = Field(
+        default=1,
+        ge=1,
+        description="distinct generated instances: run i uses the domain's seed + i mod this",
+    )
 
     @model_validator(mode="after")
     def _source(self) -> CaseConfig:
         if self.domain is None and self.problem is None:
             raise ValueError(f"case {self.label}: give a domain or a problem")
+        if self.instances > 1 and (self.domain is None or self.problem is not None):
+            raise ValueError(f"case {self.label}: several instances need a domain generator")
         return self
 
 
@@ -84,6 +91,9 @@ class ExperimentConfig(StrictModel):
         for i, label in enumerate(labels):
             if label in labels[:i]:
                 raise ValueError(f"case label '{label}' appears twice")
+        for c in self.cases:
+            if c.instances > 1 and (c.scenarios or self.scenarios) == "predefined":
+                raise ValueError(f"case {c.label}: predefined scenarios belong to one instance")
         titles = [s.title for s in self.searches]
         for i, title in enumerate(titles):
             if title in titles[:i]:

@@ -72,6 +72,7 @@ def expand(exp: Experiment) -> list[RunSpec]:
         for s in exp.searches:
             search = _data(s.name, s.options)
             for i, scenario in enumerate(scenarios):
+                instance = _reseeded(domain, i % case.instances)
                 specs.append(
                     RunSpec(
                         exp.config.name,
@@ -80,13 +81,22 @@ def expand(exp: Experiment) -> list[RunSpec]:
                         s.label or s.name,
                         i,
                         scenario,
-                        domain,
+                        instance,
                         problem,
                         solver,
                         search,
                     )
                 )
     return specs
+
+
+def _reseeded(domain: PluginData | None, offset: int) -> PluginData | None:
+    """The domain with its generator seed moved by ``offset`` (a new instance per run)."""
+    if domain is None or offset == 0:
+        return domain
+    options = json.loads(domain[1])
+    options["seed"] = int(options.get("seed", 0)) + offset
+    return (domain[0], json.dumps(options, sort_keys=True))
 
 
 def _scenarios(

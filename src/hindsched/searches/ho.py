@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
+from collections.abc import Callable
 from typing import Any, Literal
 
 from pydantic import Field
@@ -26,6 +27,7 @@ from pydantic import Field
 from hindsched.core.domain import Attempt, Domain
 from hindsched.core.errors import InvalidActionError
 from hindsched.core.options import PluginOptions
+from hindsched.core.plugins import get_plugin
 from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import Phase, State
@@ -68,6 +70,13 @@ class HOOptions(PluginOptions):
         lt=1,
         description="keep the optimistic plan's action unless another is cheaper by this share",
     )
+    unexplored: Literal["ignore", "estimate"] = Field(
+        default="ignore",
+        description="unexplored outcomes: left out of the mean (eq. 15) or estimated",
+    )
+    estimator: str = Field(
+        default="dispatch", description="solver plugin giving the quick estimates"
+    )
     backup: Literal["min", "visits"] = Field(
         default="min",
         description="a state's cost: min over actions (eq. 15) or its most visited action's",
@@ -89,6 +98,7 @@ class HindsightOptimization(Search):
     def reset(self, seed: int = 0) -> None:
         self._planner: Planner | None = None
         self._tree: PolicyTree | None = None
+        self._estimates: tuple[Domain, Planner] | None = None
 
     def close(self) -> None:
         """Stop worker processes."""
@@ -152,7 +162,16 @@ class HindsightOptimization(Search):
                 node = act.children.get(state)
                 if node is not None and node.explored and not node.dead:
                     return PolicyTree.rerooted(old, node)
-        return PolicyTree(state, domain, self.options.backup)
+        return PolicyTree(state, domain, self.options.backup, self._estimator(domain))
+
+    def _estimator(self, domain: Domain) -> Callable[[State], float | None] | None:
+        """Quick makespan estimates of states by the estimator solver, cached."""
+        if self.options.unexplored != "estimate":
+            return None
+        if self._estimates is None or self._estimates[0] is not domain:
+            solver = get_plugin("solver", self.options.estimator)()
+            self._estimates = (domain, Planner(domain, solver))
+        return self._estimates[1].makespan
 
 
 class _Run:

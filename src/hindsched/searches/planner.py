@@ -114,6 +114,20 @@ class Planner:
             plans.append(Plan(problem, schedule.shifted(r.state.time), trajectory))
         return plans
 
+    def makespan(self, state: State) -> float | None:
+        """The optimistic makespan from ``state`` (absolute time), without a trajectory."""
+        problem = determinize(state, self.domain)
+        schedule = self._cache.get(problem)
+        if schedule is None:
+            schedule = self.solver.solve(problem, None, self.time_limit_s)
+            self._cache[problem] = schedule
+            self.calls += 1
+        else:
+            self.hits += 1
+        if not schedule.has_solution or schedule.makespan is None:
+            return None
+        return float(state.time + schedule.makespan)
+
     @property
     def hit_rate(self) -> float:
         """Share of plan requests answered from the cache."""

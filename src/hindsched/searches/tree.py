@@ -13,6 +13,7 @@ time (the scenario's makespan).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from hindsched.core.domain import Attempt, Domain
@@ -36,6 +37,7 @@ class StateNode:
         "parent",
         "path_prob",
         "prob",
+        "raw_estimate",
         "state",
         "visits",
     )
@@ -57,6 +59,7 @@ class StateNode:
         self.cost: float | None = float(state.time) if state.is_goal else None
         self.dead = False
         self.best_leaf: StateNode | None = None
+        self.raw_estimate: float | None = None
 
     @property
     def explored(self) -> bool:
@@ -115,9 +118,16 @@ class Integration:
 class PolicyTree:
     """The search tree over one root state."""
 
-    def __init__(self, root: State, domain: Domain, backup: str = "min") -> None:
+    def __init__(
+        self,
+        root: State,
+        domain: Domain,
+        backup: str = "min",
+        estimator: Callable[[State], float | None] | None = None,
+    ) -> None:
         self.domain = domain
         self.backup_rule = backup
+        self.estimator = estimator
         self.root = StateNode(root)
         self.state_nodes = 1
         self.action_nodes = 0
@@ -128,6 +138,7 @@ class PolicyTree:
         tree = cls.__new__(cls)
         tree.domain = old.domain
         tree.backup_rule = old.backup_rule
+        tree.estimator = old.estimator
         tree.root = node
         node.parent = None
         tree.state_nodes, tree.action_nodes = _count(node)
@@ -171,8 +182,12 @@ class PolicyTree:
         node.children[action] = act
         self.action_nodes += 1
         started = apply_action(node.state, action, check=False)
-        for tr in transitions(started, self.domain):
-            act.children[tr.state] = StateNode(tr.state, act, tr.probability, tr.events)
+        options = transitions(started, self.domain)
+        for tr in options:
+            child = StateNode(tr.state, act, tr.probability, tr.events)
+            if self.estimator is not None and len(options) > 1:
+                child.raw_estimate = self.estimator(tr.state)
+            act.children[tr.state] = child
             self.state_nodes += 1
         return act
 
@@ -253,9 +268,29 @@ def _update_state(node: StateNode, backup: str) -> None:
     node.best_leaf = max(leaves, key=lambda n: n.path_prob) if leaves else None
 
 
+def _estimated(act: ActionNode) -> list[tuple[float, float]]:
+    """Unexplored outcomes valued by the estimator, scaled by how far it was off on the
+    most probable explored sibling (its estimate against its backed-up cost)."""
+    known = [c for c in act.children.values() if c.cost is not None and c.raw_estimate]
+    guess = [
+        c
+        for c in act.children.values()
+        if c.cost is None and not c.dead and c.raw_estimate is not None
+    ]
+    if not guess:
+        return []
+    ratio = 1.0
+    if known:
+        ref = max(known, key=lambda c: c.prob)
+        ratio = ref.cost / ref.raw_estimate  # type: ignore[operator]
+    return [(c.prob, c.raw_estimate * ratio) for c in guess]  # type: ignore[operator]
+
+
 def _update_action(act: ActionNode) -> None:
-    # eq. (15): the probability-normalised mean over the explored outcome states
+    # eq. (15): the probability-normalised mean over the explored outcome states,
+    # plus, with an estimator, calibrated estimates of the unexplored ones
     explored = [(c.prob, c.cost) for c in act.children.values() if c.cost is not None]
+    explored += _estimated(act)
     if explored:
         weight = math.fsum(p for p, _ in explored)
         if weight > 0:
