@@ -18,8 +18,7 @@ only. The root action of lowest expected makespan is returned.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any, Literal
 
 from pydantic import Field
