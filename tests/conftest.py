@@ -18,6 +18,8 @@ DATA = Path(__file__).resolve().parent / "data"
 # fast settings per solver for the small test problems; a third-party solver gets its defaults
 SOLVER_TEST_OPTIONS: dict[str, dict[str, object]] = {
     "cpsat": {"time_limit_s": 20.0, "workers": 1},
+    "highs": {"time_limit_s": 20.0, "threads": 1},
+    "pyomo": {"time_limit_s": 20.0, "threads": 1},
 }
 
 

@@ -73,8 +73,9 @@ class HOOptions(PluginOptions):
         default="ignore",
         description="unexplored outcomes: left out of the mean (eq. 15) or estimated",
     )
-    estimator: str = Field(
-        default="dispatch", description="solver plugin giving the quick estimates"
+    estimator: dict[str, Any] = Field(
+        default_factory=lambda: {"name": "dispatch", "rule": "eft"},
+        description="the solver plugin (name and options) giving the quick estimates",
     )
     backup: Literal["min", "visits"] = Field(
         default="min",
@@ -168,7 +169,8 @@ class HindsightOptimization(Search):
         if self.options.unexplored != "estimate":
             return None
         if self._estimates is None or self._estimates[0] is not domain:
-            solver = get_plugin("solver", self.options.estimator)()
+            spec = dict(self.options.estimator)
+            solver = get_plugin("solver", str(spec.pop("name", "dispatch")))(spec)
             self._estimates = (domain, Planner(domain, solver))
         return self._estimates[1].makespan
 

@@ -9,8 +9,10 @@ predecessors and the agent's releases allow. The rule picks which task:
 - ``spt``: among tasks that can start earliest, the shortest;
 - ``best``: run every rule and keep the shortest schedule.
 
-It respects everything the exact solvers do, gives them a horizon and a first
-solution, and gives searches a scheduler for rollouts and large problems.
+It respects everything the exact solvers do (running tasks at 0, releases, and
+blocks: a task either ends before a block begins or waits until it is over),
+gives them a horizon and a first solution, and gives searches a scheduler for
+rollouts and large problems.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from hindsched.core.schedule import Assignment, Schedule, Status
+from hindsched.core.schedule import Assignment, Schedule, Status, check_schedule
 from hindsched.core.scheduling import SchedulingProblem
 from hindsched.core.solver import Solver, SolverOptions
 
@@ -88,10 +90,41 @@ def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
     end = [-1] * n
     missing = [len(p) for p in preds]
     out: list[Assignment] = []
+    blocks_on: list[list[tuple[int, int]]] = [[] for _ in problem.agents]
+    for k, a, u in problem.blocks:
+        blocks_on[k].append((a, u))
+    placed_on: list[list[int]] = [[] for _ in problem.agents]
+    start_of = [0] * n
+
+    def fit(i: int, k: int, start: int, d: int) -> int | None:
+        """The earliest start from ``start`` outside k's blocks [end(a), end(u)); None
+        while a block has begun and its end is not known yet."""
+        moved = True
+        while moved:
+            moved = False
+            for a, u in blocks_on[k]:
+                if i in (a, u) or end[a] < 0 or start + d <= end[a] or start >= end[u] >= 0:
+                    continue
+                if end[u] < 0:
+                    return None
+                start, moved = end[u], True
+        return start
+
+    def first_of_blocks(i: int, start: int, d: int) -> int:
+        """A block's first task ends no earlier than the tasks its agent already has
+        before the block ends (they must not fall inside it)."""
+        for k, a, u in problem.blocks:
+            if a == i:
+                for x in placed_on[k]:
+                    if x != u and not (end[u] >= 0 and start_of[x] >= end[u]):
+                        start = max(start, end[x] - d)
+        return start
 
     def place(i: int, k: int, start: int, d: int) -> None:
         end[i] = start + d
-        agent_free[k] = start + d
+        start_of[i] = start
+        agent_free[k] = max(agent_free[k], start + d)
+        placed_on[k].append(i)
         out.append(Assignment(problem.tasks[i], problem.agents[k], start, start + d))
         for j in succs[i]:
             missing[j] -= 1
@@ -102,6 +135,8 @@ def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
     running = set(problem.running)
     for i in problem.running:
         k, d = problem.modes[i][0]
+        if any(r != i for kk, r in problem.releases if kk == k):
+            return Schedule(Status.UNKNOWN, solver="dispatch")  # busy while it is down
         place(i, k, 0, d)
     eligible = {i for i in range(n) if missing[i] == 0 and i not in running}
     while eligible:
@@ -114,6 +149,11 @@ def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
                 if blockers[k]:
                     continue
                 start = max(ready, agent_free[k], release_end[k])
+                if problem.blocks:
+                    fitted = fit(i, k, first_of_blocks(i, start, d), d)
+                    if fitted is None:
+                        continue
+                    start = fitted
                 candidates.append((i, k, start, d))
         if not candidates:
             return Schedule(Status.UNKNOWN, solver="dispatch")
@@ -135,4 +175,8 @@ def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
         eligible.update(j for j in succs[i] if missing[j] == 0)
     if len(out) < n:
         return Schedule(Status.UNKNOWN, solver="dispatch")
-    return Schedule.from_assignments(Status.FEASIBLE, out, solver="dispatch")
+    result = Schedule.from_assignments(Status.FEASIBLE, out, solver="dispatch")
+    if problem.blocks and check_schedule(problem, result):
+        # a block's first task on another agent ended before a running task: no repair
+        return Schedule(Status.UNKNOWN, solver="dispatch")
+    return result

@@ -1,0 +1,121 @@
+"""Problems for the cross-solver tests: hypothesis strategies and known optima."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import replace
+
+from hypothesis import strategies as st
+
+from hindsched.core.htn import Leaf, Node, Par, Seq
+from hindsched.core.model import Agent, Problem, Task
+from hindsched.core.scheduling import SchedulingProblem
+
+from conftest import FJSP_DIR
+
+
+def known_optimum(instance: str) -> int:
+    """The proven optimal makespan of a .fjs instance, from bks.csv."""
+    with open(FJSP_DIR / "bks.csv", newline="") as fh:
+        for row in csv.DictReader(fh):
+            if row["instance"] == instance:
+                assert row["optimal"] == "yes"
+                return int(row["ub"])
+    raise KeyError(instance)
+
+
+@st.composite
+def htns(draw: st.DrawFn, ids: list[str]) -> Node:
+    """A random HTN over ``ids``: each node a Seq or Par of 2-3 consecutive groups."""
+    if len(ids) == 1:
+        return Leaf(ids[0])
+    parts = draw(st.integers(2, min(3, len(ids))))
+    cuts = sorted(
+        draw(
+            st.lists(
+                st.integers(1, len(ids) - 1), min_size=parts - 1, max_size=parts - 1, unique=True
+            )
+        )
+    )
+    groups = [ids[a:b] for a, b in zip([0, *cuts], [*cuts, len(ids)], strict=True)]
+    kind = draw(st.sampled_from([Seq, Par]))
+    return kind(tuple(draw(htns(g)) for g in groups))
+
+
+@st.composite
+def htn_problems(draw: st.DrawFn, max_tasks: int = 6, max_agents: int = 3) -> Problem:
+    """A random cell: robots and humans, tasks with 1-3 capable agents, a random HTN."""
+    n_agents = draw(st.integers(1, max_agents))
+    agents = tuple(
+        Agent(f"A{k}", draw(st.sampled_from(["robot", "human"]))) for k in range(n_agents)
+    )
+    n = draw(st.integers(1, max_tasks))
+    ids = [f"t{i}" for i in range(n)]
+    tasks = []
+    for t in ids:
+        who = draw(
+            st.lists(
+                st.sampled_from([a.id for a in agents]),
+                min_size=1,
+                max_size=min(3, n_agents),
+                unique=True,
+            )
+        )
+        tasks.append(Task(t, {a: draw(st.integers(1, 9)) for a in who}))
+    return Problem("random", agents, tuple(tasks), draw(htns(ids)))
+
+
+@st.composite
+def scheduling_problems(draw: st.DrawFn, max_tasks: int = 6, max_agents: int = 3):
+    """A random determinized problem with running tasks and releases.
+
+    Releases ``(k, r)`` only where task r cannot be done by agent k and no task runs on
+    k: there the checker, the reference scheduler and the solvers read them alike.
+    """
+    m = draw(st.integers(1, max_agents))
+    n = draw(st.integers(1, max_tasks))
+    precedence = sorted(
+        {(i, j) for i in range(n) for j in range(i + 1, n) if draw(st.integers(0, 3)) == 0}
+    )
+    has_pred = {j for _, j in precedence}
+    free_agents = list(range(m))
+    running: list[int] = []
+    modes: list[tuple[tuple[int, int], ...]] = []
+    for i in range(n):
+        if i not in has_pred and free_agents and draw(st.integers(0, 3)) == 0:
+            k = free_agents.pop(draw(st.integers(0, len(free_agents) - 1)))
+            running.append(i)
+            modes.append(((k, draw(st.integers(1, 6))),))
+            continue
+        agents = draw(st.lists(st.integers(0, m - 1), min_size=1, max_size=3, unique=True))
+        modes.append(tuple((k, draw(st.integers(1, 9))) for k in sorted(agents)))
+    busy = {modes[i][0][0] for i in running}
+    releases = []
+    for k in range(m):
+        if k in busy:
+            continue
+        options = [r for r in range(n) if all(kk != k for kk, _ in modes[r])]
+        if options and draw(st.integers(0, 2)) == 0:
+            releases.append((k, draw(st.sampled_from(options))))
+    return SchedulingProblem(
+        agents=tuple(f"A{k}" for k in range(m)),
+        tasks=tuple(f"t{i}" for i in range(n)),
+        modes=tuple(modes),
+        precedence=tuple(precedence),
+        running=tuple(running),
+        releases=tuple(releases),
+    )
+
+
+@st.composite
+def blocked_problems(draw: st.DrawFn, max_tasks: int = 6, max_agents: int = 3):
+    """:func:`scheduling_problems` with 1-2 random blocks ``(k, a, u)``: agent k idle from
+    the end of task a until task u ends."""
+    p = draw(scheduling_problems(max_tasks=max_tasks, max_agents=max_agents))
+    if len(p.tasks) < 2:
+        return p
+    blocks = []
+    for _ in range(draw(st.integers(1, 2))):
+        a, u = draw(st.lists(st.integers(0, len(p.tasks) - 1), min_size=2, max_size=2, unique=True))
+        blocks.append((draw(st.integers(0, len(p.agents) - 1)), a, u))
+    return replace(p, blocks=tuple(blocks))

@@ -1,0 +1,58 @@
+"""Dispatching-rule specifics; behaviour shared by every solver lives in test_all_solvers.py."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given, settings
+
+from hindsched.core.schedule import Status, check_schedule
+from hindsched.core.scheduling import SchedulingProblem, determinize
+from hindsched.core.state import State
+from hindsched.domains.fjs import read_fjs
+from hindsched.solvers.dispatch import RULES, DispatchSolver, dispatch_schedule
+from solvers.cases import blocked_problems, scheduling_problems
+
+from conftest import FJSP_DIR, assert_valid
+
+
+@pytest.mark.parametrize("instance", ["kacem/kacem2", "brandimarte/mk01"])
+def test_every_rule_is_valid_and_best_is_the_best_of_them(instance):
+    problem = determinize(State.initial(read_fjs(FJSP_DIR / f"{instance}.fjs")))
+    makespans = []
+    for rule in RULES:
+        result = DispatchSolver({"rule": rule}).solve(problem)
+        assert_valid(problem, result)
+        makespans.append(result.makespan)
+    best = DispatchSolver({"rule": "best"}).solve(problem)
+    assert best.makespan == min(makespans)
+    assert best.lower_bound == problem.lower_bound() <= best.makespan
+
+
+def test_a_running_task_on_an_agent_waiting_for_its_release_has_no_schedule():
+    # R1 still runs job while it should be down until the human's reset ends
+    p = SchedulingProblem(
+        ("R1", "H1"), ("job", "reset"), (((0, 3),), ((1, 5),)), running=(0,), releases=((0, 1),)
+    )
+    result = DispatchSolver().solve(p)
+    assert result.status is Status.UNKNOWN and result.assignments == ()
+
+
+@settings(max_examples=40, deadline=None)
+@given(scheduling_problems(max_tasks=8, max_agents=4))
+def test_random_problems_give_valid_schedules_or_none(problem):
+    for rule in (*RULES, "best"):
+        result = dispatch_schedule(problem, rule)
+        if result.has_solution:
+            assert not check_schedule(problem, result)
+        else:
+            assert result.assignments == ()
+
+
+@settings(max_examples=40, deadline=None)
+@given(blocked_problems(max_tasks=7))
+def test_blocks_give_valid_schedules_or_none(problem):
+    result = DispatchSolver().solve(problem)
+    if result.has_solution:
+        assert not check_schedule(problem, result)
+    else:
+        assert result.assignments == ()
