@@ -12,7 +12,7 @@ from hindsched.core.plugins import registry
 from hindsched.core.schedule import Schedule, check_schedule
 from hindsched.core.scheduling import SchedulingProblem
 
-FJSP_DIR = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "fjsp"
+FJSP_DIR = Path(__file__).resolve().parent / "data" / "fjsp"  # a copy: tests run from any clone
 DATA = Path(__file__).resolve().parent / "data"
 
 # fast settings per solver for the small test problems; a third-party solver gets its defaults
