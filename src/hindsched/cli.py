@@ -163,14 +163,26 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         raise InputError(f"{args.config}: give a domain or a problem to simulate")
     case = CaseConfig(label="run", domain=cfg.domain, problem=cfg.problem)
     experiment = ExperimentConfig(
-        name=Path(args.config).stem, cases=[case], solver=cfg.solver, searches=cfg.searches,
+        name=Path(args.config).stem,
+        cases=[case],
+        solver=cfg.solver,
+        searches=cfg.searches,
         runs=args.runs or cfg.simulation.runs,
         seed=cfg.simulation.seed if args.seed is None else args.seed,
-        scenarios=cfg.simulation.scenarios, executor=cfg.executor,
+        scenarios=cfg.simulation.scenarios,
+        executor=cfg.executor,
     )
     exp = resolve_experiment(experiment, Path(args.config))
-    summary = run_experiment(exp, Path(args.output), args.resume, args.executor, args.workers,
-                             args.quiet, figures=False, flat=True)
+    summary = run_experiment(
+        exp,
+        Path(args.output),
+        args.resume,
+        args.executor,
+        args.workers,
+        args.quiet,
+        figures=False,
+        flat=True,
+    )
     for label, s in summary["cases"]["run"]["methods"].items():
         print(f"{label}: mean makespan {s['mean']:.1f} +/- {s['stderr']:.1f} (n={s['n']})")
     return 0
@@ -179,18 +191,34 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 def cmd_experiment(args: argparse.Namespace) -> int:
     from hindsched.experiments.config import load_experiment
     from hindsched.experiments.runner import run_experiment
+    from hindsched.experiments.scalability import is_scalability, run_scalability
 
-    exp = load_experiment(args.config)
     out = Path(args.output)
     try:
-        run_experiment(exp, out, args.resume, args.executor, args.workers, args.quiet,
-                       figures=not args.no_figures)
+        if is_scalability(args.config):
+            run_scalability(Path(args.config), out, args.resume, args.quiet)
+            print(f"results in {out}: runs.jsonl, summary.md, summary.csv, summary.json")
+            return 0
+        exp = load_experiment(args.config)
+        run_experiment(
+            exp,
+            out,
+            args.resume,
+            args.executor,
+            args.workers,
+            args.quiet,
+            figures=not args.no_figures,
+        )
     except KeyboardInterrupt:
-        sys.stderr.write(f"hindsched: interrupted; finished runs are in {out / 'runs.jsonl'}, "
-                         f"continue with --resume\n")
+        sys.stderr.write(
+            f"hindsched: interrupted; finished runs are in {out / 'runs.jsonl'}, "
+            f"continue with --resume\n"
+        )
         return 130
-    print(f"results in {out}: runs.jsonl, summary.md, summary.csv, summary.json, timing.md"
-          + ("" if args.no_figures else ", makespans.png, gantt-*.png"))
+    print(
+        f"results in {out}: runs.jsonl, summary.md, summary.csv, summary.json, timing.md"
+        + ("" if args.no_figures else ", makespans.png, gantt-*.png")
+    )
     return 0
 
 
@@ -237,8 +265,11 @@ def cmd_generate(args: argparse.Namespace) -> int:
 
 def _executor_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--resume", action="store_true", help="continue an interrupted run")
-    p.add_argument("--executor", choices=("local", "process", "ray"),
-                   help="where runs execute (default: the config's)")
+    p.add_argument(
+        "--executor",
+        choices=("local", "process", "ray"),
+        help="where runs execute (default: the config's)",
+    )
     p.add_argument("--workers", type=_count, help="parallel runs (process and ray executors)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
 

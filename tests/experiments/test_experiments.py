@@ -170,32 +170,29 @@ def test_bad_experiment_configs_are_one_line(tmp_path, change, message):
     assert "\n" not in str(info.value)
 
 
-def test_killing_the_command_then_resuming_completes(tmp_path):
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL])
+def test_killing_the_command_then_resuming_completes(tmp_path, how):
+    config = DATA / "kill-experiment.yaml"
     out = tmp_path / "killed"
-    cmd = [
-        sys.executable,
-        "-m",
-        "hindsched",
-        "experiment",
-        str(CONFIG),
-        "--output",
-        str(out),
-        "--no-figures",
-    ]
+    cmd = [sys.executable, "-m", "hindsched", "experiment", str(config), "--output", str(out),
+           "--no-figures"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        if (out / "runs.jsonl").exists() and len(rows(out)) >= 2:
+    while time.monotonic() < deadline and proc.poll() is None:
+        if (out / "runs.jsonl").exists() and len(rows(out)) >= 9:  # into the ho runs
             break
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
-    assert "continue with --resume" in err
+        time.sleep(0.02)
+    proc.send_signal(how)
+    _, err = proc.communicate(timeout=120)
+    if how == signal.SIGINT:
+        assert proc.returncode == 130, err
+        assert "continue with --resume" in err
+    else:
+        assert proc.returncode == -signal.SIGKILL
     stored = len(rows(out))
-    assert 2 <= stored < 10
+    assert 9 <= stored < 16
     done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     data = rows(out)
-    assert len(data) == 10 and len({key_of(r) for r in data}) == 10
+    assert len(data) == 16 and len({key_of(r) for r in data}) == 16
     assert os.path.exists(out / "summary.md")

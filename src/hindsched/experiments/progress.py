@@ -23,15 +23,16 @@ class Progress:
         self.quiet = quiet
         self.began = time.monotonic()
 
-    def update(self, row: dict[str, Any]) -> None:
-        """One more run finished."""
+    def update(self, row: dict[str, Any], what: str | None = None) -> None:
+        """One more run finished (``what`` describes it; default: a simulated run)."""
         self.done += 1
         if self.quiet:
             return
-        what = (
-            f"{row['case']} {row['method']} run {row['run']}: makespan {row['makespan']}, "
-            f"{row['n_failures']} failure(s)"
-        )
+        if what is None:
+            what = (
+                f"{row['case']} {row['method']} run {row['run']}: makespan {row['makespan']}, "
+                f"{row['n_failures']} failure(s)"
+            )
         if self.tty:
             width = 24
             filled = int(width * self.done / max(self.total, 1))
