@@ -35,11 +35,15 @@ def solver():
     return CpSatSolver({"workers": 1, "time_limit_s": 10})
 
 
-def test_prevention_assigns_the_safe_agent_and_reactive_does_not():
+PAPER = {"unexplored": "ignore", "reuse_tree": False}  # Alg. 2 and eq. (15) as written
+
+
+@pytest.mark.parametrize("mode", [{}, PAPER], ids=["defaults", "paper"])
+def test_prevention_assigns_the_safe_agent_and_reactive_does_not(mode):
     problem, domain = prevention_problem(0.3), Stall()
     root = State.initial(problem)
     ho = HindsightOptimization(
-        {"exploration_calls": 5, "exploitation_calls": 10, "mitigation": False}
+        {"exploration_calls": 5, "exploitation_calls": 10, "mitigation": False, **mode}
     )
     decision = ho.decide(root, domain, solver())
     assert decision.action == make_action([("X", "R2"), ("Z", "R1")])
@@ -49,11 +53,12 @@ def test_prevention_assigns_the_safe_agent_and_reactive_does_not():
     assert reactive.action == make_action([("X", "R1"), ("Z", "R2")])
 
 
-def test_mitigation_schedules_the_risky_task_first_and_reactive_does_not():
+@pytest.mark.parametrize("mode", [{}, PAPER], ids=["defaults", "paper"])
+def test_mitigation_schedules_the_risky_task_first_and_reactive_does_not(mode):
     problem, domain = mitigation_problem(0.3), Fixable()
     root = State.initial(problem)
     ho = HindsightOptimization(
-        {"exploration_calls": 5, "exploitation_calls": 10, "prevention": False}
+        {"exploration_calls": 5, "exploitation_calls": 10, "prevention": False, **mode}
     )
     decision = ho.decide(root, domain, solver())
     assert decision.action == make_action([("tau1", "A1"), ("tau3", "A2")])
@@ -127,3 +132,19 @@ def test_ho_is_reproducible_and_workers_give_the_serial_result():
     assert serial[0].action == serial[1].action == parallel.action
     assert serial[0].expected_makespan == parallel.expected_makespan
     assert serial[0].stats["root_costs"] == parallel.stats["root_costs"]
+
+
+def test_a_reused_tree_carries_over_to_the_state_reached():
+    problem, domain = mitigation_problem(0.3), Fixable()
+    ho = HindsightOptimization({"exploration_calls": 4, "exploitation_calls": 8})
+    first = ho.decide(State.initial(problem), domain, solver())
+    tree = ho._tree
+    act = tree.root.children[first.action]
+    reached = max(act.children.values(), key=lambda c: c.prob)  # tau3 succeeds at 10
+    second = ho.decide(reached.state, domain, solver())
+    assert ho._tree.root is reached  # the same node, its statistics kept
+    assert second.action in reached.children
+    fresh = HindsightOptimization(
+        {"exploration_calls": 4, "exploitation_calls": 8, "reuse_tree": False}
+    ).decide(reached.state, domain, solver())
+    assert fresh.action == second.action

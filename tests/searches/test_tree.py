@@ -83,3 +83,27 @@ def test_an_identical_trajectory_merges_without_new_nodes(grown):
     assert merged.merged and merged.shared_steps == len(plan.trajectory.steps)
     assert (tree.state_nodes, tree.action_nodes) == size
     assert planner.hits == 1 and planner.calls == 1
+
+
+def test_unexplored_outcomes_can_be_valued_by_an_estimator():
+    domain = Domain()
+    planner = Planner(domain, CpSatSolver())
+    tree = PolicyTree(State.initial(chain()), domain, estimator=planner.makespan)
+    plan = planner.plan(tree.root.state)
+    tree.integrate(tree.root, plan.trajectory, plan.schedule)
+    (act_a,) = tree.root.children.values()
+    (act_b,) = child(act_a, "success").children.values()
+    # exact optimistic estimates: b failing ends at 16, a failing at 14 (redo a, then b)
+    assert act_b.cost == pytest.approx(0.5 * 10 + 0.5 * 16)
+    # a's failure is scaled like its explored sibling: backed up 13 against estimated 10
+    assert act_a.cost == pytest.approx(0.7 * 13 + 0.3 * 14 * 13 / 10)
+    assert tree.select(0.05) is child(act_b, "failure")  # estimated, still unexplored
+
+
+def test_contingencies_below_the_floor_are_not_selected():
+    domain = Domain()
+    planner = Planner(domain, CpSatSolver())
+    tree = PolicyTree(State.initial(chain()), domain, min_path_prob=0.5)
+    plan = planner.plan(tree.root.state)
+    tree.integrate(tree.root, plan.trajectory, plan.schedule)
+    assert tree.select(0.05) is None  # the likeliest contingency has probability 0.35

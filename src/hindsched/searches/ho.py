@@ -61,7 +61,7 @@ class HOOptions(PluginOptions):
         default=None, gt=0, description="stop a decision's search after this wall time"
     )
     reuse_tree: bool = Field(
-        default=False, description="keep the subtree of the state reached at the next decision"
+        default=True, description="keep the subtree of the state reached at the next decision"
     )
     switch_margin: float = Field(
         default=0.0,
@@ -70,12 +70,18 @@ class HOOptions(PluginOptions):
         description="keep the optimistic plan's action unless another is cheaper by this share",
     )
     unexplored: Literal["ignore", "estimate"] = Field(
-        default="ignore",
+        default="estimate",
         description="unexplored outcomes: left out of the mean (eq. 15) or estimated",
     )
     estimator: dict[str, Any] = Field(
         default_factory=lambda: {"name": "dispatch", "rule": "eft"},
         description="the solver plugin (name and options) giving the quick estimates",
+    )
+    min_path_prob: float = Field(
+        default=1e-3,
+        ge=0,
+        lt=1,
+        description="contingency states less likely than this (from the root) are not explored",
     )
     backup: Literal["min", "visits"] = Field(
         default="min",
@@ -162,7 +168,9 @@ class HindsightOptimization(Search):
                 node = act.children.get(state)
                 if node is not None and node.explored and not node.dead:
                     return PolicyTree.rerooted(old, node)
-        return PolicyTree(state, domain, self.options.backup, self._estimator(domain))
+        return PolicyTree(
+            state, domain, self.options.backup, self._estimator(domain), self.options.min_path_prob
+        )
 
     def _estimator(self, domain: Domain) -> Callable[[State], float | None] | None:
         """Quick makespan estimates of states by the estimator solver, cached."""

@@ -124,10 +124,13 @@ class PolicyTree:
         domain: Domain,
         backup: str = "min",
         estimator: Callable[[State], float | None] | None = None,
+        min_path_prob: float = 0.0,
     ) -> None:
         self.domain = domain
         self.backup_rule = backup
         self.estimator = estimator
+        self.min_path_prob = min_path_prob
+        self.floor = min_path_prob
         self.root = StateNode(root)
         self.state_nodes = 1
         self.action_nodes = 0
@@ -139,10 +142,27 @@ class PolicyTree:
         tree.domain = old.domain
         tree.backup_rule = old.backup_rule
         tree.estimator = old.estimator
+        tree.min_path_prob = old.min_path_prob
+        tree.floor = old.min_path_prob * node.path_prob  # path probabilities stay absolute
         tree.root = node
         node.parent = None
         tree.state_nodes, tree.action_nodes = _count(node)
+        tree._refresh(node)
         return tree
+
+    def _refresh(self, node: StateNode) -> None:
+        """Recompute the best leaves of a subtree (after the floor moved), children first."""
+        order: list[StateNode] = []
+        stack = [node]
+        while stack:
+            n = stack.pop()
+            order.append(n)
+            for a in n.children.values():
+                stack.extend(a.children.values())
+        for n in reversed(order):
+            for a in n.children.values():
+                _update_action(a, self.floor)
+            _update_state(n, self.backup_rule)
 
     def integrate(
         self, start: StateNode, trajectory: Trajectory, schedule: Schedule
@@ -204,7 +224,7 @@ class PolicyTree:
             act = current.parent
             if act is None:
                 break
-            _update_action(act)
+            _update_action(act, self.floor)
             current = act.parent
 
     def select(self, c: float) -> StateNode | None:
@@ -286,7 +306,7 @@ def _estimated(act: ActionNode) -> list[tuple[float, float]]:
     return [(c.prob, c.raw_estimate * ratio) for c in guess]  # type: ignore[operator]
 
 
-def _update_action(act: ActionNode) -> None:
+def _update_action(act: ActionNode, floor: float = 0.0) -> None:
     # eq. (15): the probability-normalised mean over the explored outcome states,
     # plus, with an estimator, calibrated estimates of the unexplored ones
     explored = [(c.prob, c.cost) for c in act.children.values() if c.cost is not None]
@@ -300,6 +320,8 @@ def _update_action(act: ActionNode) -> None:
     best: StateNode | None = None
     for c in act.children.values():
         candidate = c if not c.explored else c.best_leaf
-        if candidate is not None and (best is None or candidate.path_prob > best.path_prob):
+        if candidate is None or candidate.path_prob < floor:
+            continue  # too unlikely to spend a solver call on
+        if best is None or candidate.path_prob > best.path_prob:
             best = candidate
     act.best_leaf = best

@@ -1,0 +1,27 @@
+name: table3
+description: >
+  Paper Table III: the failure-testing domain (Tester, Rework, 3 robots, 1 human;
+  failures are latent until the assembly's next test, then rework, reassembly and
+  a re-test), 30, 50 and 100 tasks cut from a four-assembly HTN, on the paper's
+  predefined scenarios: 10 with 1 to 8 failing tasks and one with none.
+solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
+cases:
+  - {label: "30", domain: {name: failure_testing, assemblies: 4, tasks: 30, seed: 3}}
+  - {label: "50", domain: {name: failure_testing, assemblies: 4, tasks: 50, seed: 3}}
+  - {label: "100", domain: {name: failure_testing, assemblies: 4, tasks: 100, seed: 3}}
+searches:
+  - {name: reactive}
+  - {name: mcts, iterations: 300}
+  - {name: lookahead}
+  - {name: ho, label: ho-paper, exploration_calls: 10, exploitation_calls: 30,
+     unexplored: ignore, reuse_tree: false}
+  - {name: ho, exploration_calls: 10, exploitation_calls: 30}
+runs: 11
+scenarios: predefined
+proposed: ho
+gantt: [reactive, ho]
+paper:
+  "30": {reactive: 368, mcts: 352, lookahead: 341, ho-paper: 339, ho: 339}
+  "50": {reactive: 461, mcts: 446, lookahead: 427, ho-paper: 394, ho: 394}
+  "100": {reactive: 726, mcts: 710, lookahead: 670, ho-paper: 648, ho: 648}
+executor: {name: process, workers: 2}
