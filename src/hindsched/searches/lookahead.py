@@ -4,13 +4,17 @@ Candidate joint actions come from low-level plans: the optimistic plan's first
 action, and the first action of each plan that forbids one attempt of that
 action (another agent, or waiting). Each candidate is evaluated by the exact
 distribution of outcome states at the next epoch and an optimistic low-level
-rollout from each of the ``max_outcomes`` most likely ones; the candidate of
-lowest expected makespan is chosen. Failures beyond the next epoch are not
-anticipated — that is what makes it a one-step method.
+rollout from each of the ``max_outcomes`` most likely ones; the contingencies
+each rollout runs into (the ``rollout_contingencies`` most likely) add their
+probability-weighted delay, valued by a recovery rollout from each — failures
+are sampled along the rollouts, one at a time, as in the authors' earlier
+method, but no policy is built beyond the first action. The candidate of
+lowest expected makespan is chosen.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping
 from typing import Any
@@ -36,6 +40,12 @@ class LookaheadOptions(PluginOptions):
     max_candidates: int = Field(default=8, ge=1, description="joint actions evaluated")
     max_outcomes: int = Field(
         default=8, ge=1, description="most likely outcome states rolled out per candidate"
+    )
+    rollout_contingencies: int = Field(
+        default=4,
+        ge=0,
+        description="most likely contingencies along each rollout valued by a recovery plan "
+        "(0: the next epoch's outcomes only)",
     )
     time_limit_s: float | None = Field(
         default=None, gt=0, description="solver time limit per call (default: the solver's)"
@@ -121,5 +131,30 @@ class Lookahead(Search):
             if rollout is None:
                 continue
             weight += tr.probability
-            total += tr.probability * rollout.makespan
+            total += tr.probability * (rollout.makespan + self._risk(rollout, planner))
         return total / weight if weight > 0 else float("inf")
+
+    def _risk(self, rollout: Plan, planner: Planner) -> float:
+        """First-order expected delay of the contingencies an optimistic rollout runs into:
+        each alternative outcome along it, weighted by its probability at that step,
+        valued by an optimistic rollout from the contingency state (one at a time)."""
+        if self.options.rollout_contingencies == 0:
+            return 0.0
+        branches = []
+        for step in rollout.trajectory.steps:
+            if not step.state.running and not step.action:
+                continue
+            started = apply_action(step.state, step.action, check=False)
+            for tr in transitions(started, planner.domain):
+                if tr.state != step.next_state and tr.probability > 0:
+                    branches.append(tr)
+        branches.sort(key=lambda tr: -tr.probability)
+        branches = branches[: self.options.rollout_contingencies]
+        plans = planner.plan_many(
+            [Request(tr.state, warm_start=rollout.schedule) for tr in branches]
+        )
+        return math.fsum(
+            tr.probability * max(0.0, p.makespan - rollout.makespan)
+            for tr, p in zip(branches, plans, strict=True)
+            if p is not None
+        )

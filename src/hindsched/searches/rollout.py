@@ -10,7 +10,13 @@ import random
 from collections.abc import Sequence
 
 from hindsched.core.domain import Domain, Outcome
-from hindsched.core.dynamics import Action, advance, apply_action, make_action
+from hindsched.core.dynamics import (
+    Action,
+    advance,
+    apply_action,
+    make_action,
+    possible_outcomes,
+)
 from hindsched.core.state import State
 
 __all__ = ["ROLLOUT_POLICIES", "greedy_action", "random_action", "rollout", "sample_outcome"]
@@ -21,8 +27,11 @@ ROLLOUT_POLICIES = ("dispatch", "random")
 def sample_outcome(
     domain: Domain, state: State, task: str, agent: str, rng: random.Random
 ) -> Outcome:
-    """One outcome of ``agent`` doing ``task``, drawn with ``rng``."""
-    options = domain.outcomes(state, task, agent)
+    """One outcome of ``agent`` doing ``task`` (just started), drawn with ``rng``."""
+    return _draw(domain.outcomes(state, task, agent), rng)
+
+
+def _draw(options: Sequence[Outcome], rng: random.Random) -> Outcome:
     if len(options) == 1:
         return options[0]
     u = rng.random()
@@ -128,9 +137,9 @@ def rollout(
         state = apply_action(state, action, check=False)
         for task, agent in action:
             planned[task] = sample_outcome(domain, state, task, agent, rng)
-        for task, agent, _ in state.running:
-            if task not in planned:
-                planned[task] = sample_outcome(domain, state, task, agent, rng)
+        for task, agent, start in state.running:
+            if task not in planned:  # under way before the rollout: what can still happen
+                planned[task] = _draw(possible_outcomes(state, domain, task, agent, start), rng)
         state, events = advance(state, domain, planned)
         for e in events:
             planned.pop(e.task, None)
