@@ -30,8 +30,9 @@ SEARCHES = [
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", type=int, nargs="*", default=[1, 2],
-                        help="assemblies (26 tasks each)")
+    parser.add_argument(
+        "--sizes", type=int, nargs="*", default=[1, 2], help="assemblies (26 tasks each)"
+    )
     parser.add_argument("--runs", type=int, default=30)
     parser.add_argument("--instance-seed", type=int, default=11)
     parser.add_argument("--workers", type=int, default=2)
@@ -41,20 +42,33 @@ def main() -> None:
     parser.add_argument("--resume", action="store_true")
     args = parser.parse_args()
 
-    cases = [CaseConfig(label=f"{26 * n}", domain=PluginSpec(
-        name="incapacitated", assemblies=n, seed=args.instance_seed)) for n in args.sizes]
+    cases = [
+        CaseConfig(
+            label=f"{26 * n}",
+            domain=PluginSpec(name="incapacitated", assemblies=n, seed=args.instance_seed),
+        )
+        for n in args.sizes
+    ]
     config = ExperimentConfig(
-        name="bench-searches", cases=cases,
-        solver=PluginSpec(name="cpsat", workers=1, time_limit_s=30,
-                          max_deterministic_time=args.deterministic_time),
-        searches=[PluginSpec(**s) for s in SEARCHES], runs=args.runs,
+        name="bench-searches",
+        cases=cases,
+        solver=PluginSpec(
+            name="cpsat", workers=1, time_limit_s=30, max_deterministic_time=args.deterministic_time
+        ),
+        searches=[PluginSpec(**s) for s in SEARCHES],
+        runs=args.runs,
     )
     exp = resolve_experiment(config, Path.cwd() / "bench.yaml")
     run_experiment(exp, args.output, args.resume, args.executor, args.workers, figures=False)
-    rows = [__import__("json").loads(x) for x in (args.output / "runs.jsonl").read_text()
-            .splitlines() if x]
-    print(f"\n{'case':>5} {'method':>10} {'makespan':>16} {'s/decision':>11} {'median':>8} "
-          f"{'calls/dec':>9} {'cache hit':>9} {'merged':>7}")
+    rows = [
+        __import__("json").loads(x)
+        for x in (args.output / "runs.jsonl").read_text().splitlines()
+        if x
+    ]
+    print(
+        f"\n{'case':>5} {'method':>10} {'makespan':>16} {'s/decision':>11} {'median':>8} "
+        f"{'calls/dec':>9} {'cache hit':>9} {'merged':>7}"
+    )
     for case in cases:
         for s in SEARCHES:
             rs = [r for r in rows if r["case"] == case.label and r["method"] == s["name"]]
@@ -67,11 +81,13 @@ def main() -> None:
             hits = sum(r["cache_hits"] for r in rs)
             traj = sum(r["trajectories"] for r in rs)
             merged = f"{sum(r['merged'] for r in rs) / traj:.0%}" if traj else "-"
-            print(f"{case.label:>5} {s['name']:>10} {statistics.fmean(ms):9.1f} ± {se:4.1f} "
-                  f"{statistics.fmean(r['planning_time_mean_s'] for r in rs):11.3f} "
-                  f"{statistics.median(r['planning_time_median_s'] for r in rs):8.3f} "
-                  f"{calls / max(decisions, 1):9.1f} "
-                  f"{hits / max(calls + hits, 1):9.0%} {merged:>7}")
+            print(
+                f"{case.label:>5} {s['name']:>10} {statistics.fmean(ms):9.1f} ± {se:4.1f} "
+                f"{statistics.fmean(r['planning_time_mean_s'] for r in rs):11.3f} "
+                f"{statistics.median(r['planning_time_median_s'] for r in rs):8.3f} "
+                f"{calls / max(decisions, 1):9.1f} "
+                f"{hits / max(calls + hits, 1):9.0%} {merged:>7}"
+            )
 
 
 if __name__ == "__main__":

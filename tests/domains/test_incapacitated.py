@@ -153,8 +153,10 @@ def test_anticipated_failures_give_feasible_plans_with_the_same_contingency_task
     attempts = frozenset((t.id, next(iter(t.failure))) for t in failable(problem)[:2])
     anticipated = d.anticipate(root, attempts)
     assert len(anticipated.tasks) == len(problem.tasks) + 4
-    assert anticipated.releases == ()  # a release would block the robot from time 0
+    # the robot is down from its failing attempt's end until recovered (not from time 0)
+    assert set(anticipated.releases) == {(a, f"{t}/recover", t) for t, a in attempts}
     sp = determinize(root, d, attempts)
+    assert len(sp.blocks) == 2 and not sp.releases
     schedule = CpSatSolver({"time_limit_s": 0.5}).solve(sp)
     assert_valid(sp, schedule)
     plan = Planner(d, DispatchSolver()).plan(root, failing=attempts)
@@ -162,7 +164,8 @@ def test_anticipated_failures_give_feasible_plans_with_the_same_contingency_task
     final = plan.trajectory.final
     assert final.is_goal
     assert {t.id for t in final.problem.tasks} == {t.id for t in anticipated.tasks}
-    assert len(final.problem.releases) == 2  # the replay applies the real contingencies
+    # the replay applies the real contingencies: the triples became release pairs
+    assert set(final.problem.releases) == {(a, f"{t}/recover") for t, a in attempts}
 
 
 def test_contingencies_are_cached_per_problem():

@@ -174,8 +174,16 @@ def test_bad_experiment_configs_are_one_line(tmp_path, change, message):
 def test_killing_the_command_then_resuming_completes(tmp_path, how):
     config = DATA / "kill-experiment.yaml"
     out = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "hindsched", "experiment", str(config), "--output", str(out),
-           "--no-figures"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "hindsched",
+        "experiment",
+        str(config),
+        "--output",
+        str(out),
+        "--no-figures",
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:

@@ -36,8 +36,6 @@ EXACT = {"cpsat", "highs", "pyomo"}
 """Solvers that prove optimality on small problems: they must all find the optimum."""
 HEURISTIC = {"dispatch"}
 """Solvers that only promise valid schedules, never below the optimum."""
-BLOCK_BLIND = {"cpsat"}
-"""Exact solvers that do not model blocks yet (cpsat is another developer's file)."""
 
 
 def make(name: str, **options: object) -> Solver:
@@ -232,8 +230,6 @@ BLOCKED = SchedulingProblem(
 
 
 def test_blocks_are_honoured(solver, solver_name):
-    if solver_name in BLOCK_BLIND:
-        pytest.xfail(f"{solver_name} does not model blocks")
     result = solver.solve(BLOCKED)
     assert_valid(BLOCKED, result)
     if solver_name in EXACT:
@@ -338,8 +334,6 @@ def test_random_problems_with_running_tasks_and_releases(problem):
 def test_random_problems_with_blocks(problem):
     results = {}
     for name in solver_names():
-        if name in BLOCK_BLIND:
-            continue
         result = make(name).solve(problem)
         if result.has_solution:
             assert_valid(problem, result)

@@ -2,18 +2,40 @@
 
 from __future__ import annotations
 
+import random
+import time
+from dataclasses import replace
+
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from ortools.sat.python import cp_model
 
 from hindsched.core.domain import Domain
 from hindsched.core.dynamics import apply_action, make_action
 from hindsched.core.errors import ConfigError
-from hindsched.core.schedule import Status
+from hindsched.core.schedule import Schedule, Status
 from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.state import State
 from hindsched.domains.fjs import read_fjs
+from hindsched.solvers import cpsat
 from hindsched.solvers.cpsat import CpSatSolver
+from hindsched.solvers.cpsat_lns import (
+    NEIGHBOURHOODS,
+    Incumbent,
+    LnsBudget,
+    LnsStats,
+    Pool,
+    _SubModel,
+    improve,
+    incumbent_of,
+    skeleton_bound,
+)
+from hindsched.solvers.dispatch import dispatch_schedule
+from solvers.cases import known_optimum, scheduling_problems
 
 from conftest import FJSP_DIR, assert_valid
+from reference import optimal_makespan
 
 
 def test_same_problem_same_schedule_with_one_worker_and_a_work_limit():
@@ -60,3 +82,156 @@ def test_warm_start_from_a_parent_trajectory_is_used(tiny):
     assert_valid(sub, result)
     assert result.status is Status.OPTIMAL
     assert result.makespan == root.makespan - 1
+
+
+# ---- the large neighbourhood search (cpsat_lns) ------------------------------------------
+
+FORCE_LNS = {"lns_min_tasks": 1, "lns_probe": 0.05}
+"""Options that engage the LNS on any problem the whole model does not solve at once."""
+
+
+def _dispatch_incumbent(problem: SchedulingProblem) -> Incumbent:
+    start = dispatch_schedule(problem)
+    assert start.has_solution
+    by = start.by_task()
+    agent = [problem.agent_index[by[t].agent] for t in problem.tasks]
+    found = incumbent_of(problem, agent, [by[t].start for t in problem.tasks])
+    assert found is not None and found.makespan == start.makespan
+    return found
+
+
+def _as_schedule(problem: SchedulingProblem, inc: Incumbent) -> Schedule:
+    return Schedule.from_assignments(Status.FEASIBLE, inc.assignments(problem))
+
+
+def _work_budget(work: float, seed: int = 0, **tuning: object) -> LnsBudget:
+    return LnsBudget(
+        deadline=time.perf_counter() + 30, deterministic_time=work, seed=seed, **tuning
+    )
+
+
+@settings(max_examples=30, deadline=None)
+@given(scheduling_problems(max_tasks=8), st.integers(0, 3))
+def test_lns_steps_keep_every_constraint_and_never_worsen(problem, seed):
+    if dispatch_schedule(problem).status is Status.UNKNOWN:
+        return
+    first = _dispatch_incumbent(problem)
+    pool = Pool(first, 0)
+    improve(problem, pool, _work_budget(0.02, seed, size0=2.0))
+    assert_valid(problem, _as_schedule(problem, pool.incumbent))
+    assert optimal_makespan(problem) <= pool.incumbent.makespan <= first.makespan
+
+
+@settings(max_examples=20, deadline=None)
+@given(scheduling_problems(max_tasks=8))
+def test_an_lns_step_freeing_every_task_solves_the_problem(problem):
+    if dispatch_schedule(problem).status is Status.UNKNOWN or len(problem.running) == len(
+        problem.tasks
+    ):
+        return
+    pool = Pool(_dispatch_incumbent(problem), 0)
+    everything = _work_budget(1.0, size0=float(len(problem.tasks)), kinds=("window",))
+    improve(problem, pool, everything)
+    assert pool.finished()  # the step was the whole problem: its optimum is proven
+    assert pool.incumbent.makespan == optimal_makespan(problem)
+    assert_valid(problem, _as_schedule(problem, pool.incumbent))
+
+
+@pytest.mark.parametrize("kind", sorted(NEIGHBOURHOODS))
+def test_a_submodel_is_exact_about_the_schedule_it_returns(kind):
+    # the suffix left out of a submodel is summed up by tails: the objective CP-SAT
+    # reports must be the makespan of the schedule rebuilt from its answer
+    problem = determinize(State.initial(read_fjs(FJSP_DIR / "brandimarte" / "mk04.fjs")))
+    inc = _dispatch_incumbent(problem)
+    rng = random.Random(5)
+    for size in (5, 15, 30):
+        freed = NEIGHBOURHOODS[kind](problem, inc, size, rng)
+        sub = _SubModel(problem, inc, freed, 0)
+        solver = cp_model.CpSolver()
+        solver.parameters.num_workers = 1
+        solver.parameters.max_deterministic_time = 0.05
+        assert solver.solve(sub.model) in (cp_model.OPTIMAL, cp_model.FEASIBLE)
+        rebuilt = incumbent_of(problem, *sub.read(solver))
+        assert rebuilt is not None
+        assert rebuilt.makespan == round(solver.objective_value) <= inc.makespan
+        assert skeleton_bound(problem, inc, freed) <= round(solver.best_objective_bound)
+        assert_valid(problem, _as_schedule(problem, rebuilt))
+        inc = rebuilt
+
+
+def _count_lns(monkeypatch: pytest.MonkeyPatch) -> list[LnsStats]:
+    """Record the LNS runs of the solver (their statistics)."""
+    runs: list[LnsStats] = []
+
+    def counted(problem, pool, budget, stats=None):
+        runs.append(LnsStats())
+        improve(problem, pool, budget, runs[-1])
+
+    monkeypatch.setattr(cpsat, "improve", counted)
+    return runs
+
+
+def test_the_lns_path_is_reproducible_with_one_worker_and_a_work_limit(monkeypatch):
+    runs = _count_lns(monkeypatch)
+    problem = determinize(State.initial(read_fjs(FJSP_DIR / "brandimarte" / "mk04.fjs")))
+    solver = CpSatSolver(
+        {"workers": 1, "seed": 4, "max_deterministic_time": 0.2, "time_limit_s": 60, **FORCE_LNS}
+    )
+    one, two = solver.solve(problem), solver.solve(problem)
+    assert len(runs) == 2 and sum(sum(r[0] for r in s.steps.values()) for s in runs) > 2
+    assert_valid(problem, one)
+    assert one.assignments == two.assignments
+    other = solver.with_options(seed=5).solve(problem)
+    assert_valid(problem, other)
+
+
+def test_small_problems_never_see_the_lns(monkeypatch, tiny):
+    runs = _count_lns(monkeypatch)
+    for problem in (
+        determinize(State.initial(tiny)),
+        determinize(State.initial(read_fjs(FJSP_DIR / "kacem" / "kacem1.fjs"))),
+    ):
+        assert_valid(problem, CpSatSolver({"workers": 1}).solve(problem))
+    assert runs == []
+
+
+def test_problems_with_blocks_are_left_to_the_whole_model(monkeypatch):
+    runs = _count_lns(monkeypatch)
+    problem = determinize(State.initial(read_fjs(FJSP_DIR / "brandimarte" / "mk01.fjs")))
+    blocked = replace(problem, blocks=((0, 0, 1),))
+    CpSatSolver({"workers": 1, "max_deterministic_time": 0.05, **FORCE_LNS}).solve(blocked)
+    assert runs == []
+
+
+def test_the_lns_path_starts_from_a_warm_start_and_keeps_it(monkeypatch):
+    runs = _count_lns(monkeypatch)
+    problem = determinize(State.initial(read_fjs(FJSP_DIR / "brandimarte" / "mk04.fjs")))
+    given = CpSatSolver({"workers": 1, "max_deterministic_time": 0.3}).solve(problem)
+    assert_valid(problem, given)
+    again = CpSatSolver({"workers": 1, "max_deterministic_time": 0.01, **FORCE_LNS}).solve(
+        problem, warm_start=given
+    )
+    assert runs  # the LNS ran, from the warm start
+    assert_valid(problem, again)
+    assert again.makespan <= given.makespan
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_several_workers_share_one_pool(monkeypatch, threads):
+    # one LNS thread beside the whole model, or two LNS threads
+    runs = _count_lns(monkeypatch)
+    problem = determinize(State.initial(read_fjs(FJSP_DIR / "brandimarte" / "mk04.fjs")))
+    options = {"workers": 2, "time_limit_s": 1.0, "lns_threads": threads, "lns_probe": 0.01}
+    result = CpSatSolver({**options, "lns_min_tasks": 1}).solve(problem)
+    assert len(runs) == threads
+    assert_valid(problem, result)
+    best = known_optimum("brandimarte/mk04")
+    assert result.makespan >= best and result.lower_bound <= best
+    if result.status is Status.OPTIMAL:
+        assert result.makespan == best == result.lower_bound
+
+
+def test_lns_options_are_validated():
+    for bad in ({"lns_probe": 0}, {"lns_probe": 1.5}, {"lns_min_tasks": 0}, {"lns_size": 3}):
+        with pytest.raises(ConfigError):
+            CpSatSolver(bad)

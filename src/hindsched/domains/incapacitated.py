@@ -25,10 +25,11 @@ Choices where the paper is vague (each an option):
 - the recovery can be done by any human except the failed agent.
 
 Mitigation knowing a failure in hindsight (``anticipate``) adds the recovery
-and the redo but not the release pair: a release blocks its agent from time 0,
-which would also forbid the failing attempt itself, so the anticipated problem
-is optimistic about the robot's idle time (replaying a schedule applies the real
-contingency, release included).
+and the redo, and a release triple ``(robot, t/recover, t)``: the robot is down
+from the end of the failing attempt (pinned to it) until its recovery ends, so
+the anticipated problem counts the robot's idle time as the real contingency
+will (a plain release pair would block the robot from time 0, the failing
+attempt included). Once the failure happens the triple becomes the pair.
 """
 
 from __future__ import annotations
@@ -172,8 +173,8 @@ class IncapacitatedDomain(AssemblyDomain):
         return self._contingent(state.problem, task, agent, release=True)
 
     def anticipate(self, state: State, failing: Iterable[Attempt]) -> Problem:
-        """The recoveries and redos ``failing`` attempts will need, without release pairs
-        (see the module docstring)."""
+        """The recoveries and redos ``failing`` attempts will need, each robot down from
+        its failing attempt's end until recovered (see the module docstring)."""
         current = state
         for task, agent in sorted(failing):
             problem = current.problem
@@ -194,11 +195,12 @@ class IncapacitatedDomain(AssemblyDomain):
         if cached is not None:
             return cached
         recover_id = f"{task}/recover"
-        if recover_id in problem.task_index:  # anticipated already: only the release is missing
-            pair = (agent, recover_id)
+        pair = (agent, recover_id)
+        if recover_id in problem.task_index:  # anticipated already: the failure has happened
             if not release or pair in problem.releases:
                 return problem
-            return problem.replace(releases=(*problem.releases, pair))
+            kept = tuple(r for r in problem.releases if r[:2] != pair)
+            return problem.replace(releases=(*kept, pair))
         t = problem.task(task)
         recover = Task(
             recover_id,
@@ -209,7 +211,7 @@ class IncapacitatedDomain(AssemblyDomain):
         failure = t.failure if self.options.redo_can_fail else {}
         redo = Task(f"{task}/redo", t.durations, failure, REDO, {**t.attrs, "origin": task})
         htn = replace_leaf(problem.htn, task, Seq((Leaf(task), Leaf(recover.id), Leaf(redo.id))))
-        releases = (*problem.releases, (agent, recover.id)) if release else problem.releases
+        releases = (*problem.releases, pair if release else (*pair, task))
         result = problem.replace(tasks=(*problem.tasks, recover, redo), htn=htn, releases=releases)
         if len(self._contingencies) >= _CACHE_SIZE:
             self._contingencies.clear()
