@@ -89,3 +89,27 @@ def test_experiment_command(tmp_path):
     proc = run("experiment", DATA / "small-experiment.yaml", "--output", out, "--quiet")
     assert proc.returncode == 0, proc.stderr
     assert (out / "summary.md").exists() and (out / "makespans.png").exists()
+
+
+def test_experiment_command_runs_only_the_cases_and_runs_asked_for(tmp_path):
+    out = tmp_path / "exp"
+    proc = run(
+        "experiment", DATA / "small-experiment.yaml", "--output", out, "--quiet",
+        "--no-figures", "--case", "cell-fails-more", "--runs", "1",
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    rows = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
+    assert {(r["case"], r["method"], r["run"]) for r in rows} == {
+        ("cell-fails-more", "reactive", 0),
+        ("cell-fails-more", "ho", 0),
+    }
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["cases"]) == {"cell-fails-more"}
+
+
+def test_experiment_command_refuses_an_unknown_case(tmp_path):
+    out = tmp_path / "exp"
+    proc = run("experiment", DATA / "small-experiment.yaml", "--output", out, "--case", "nope")
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0 and "cell, cell-fails-more" in proc.stderr
+    assert not out.exists()

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -122,8 +122,14 @@ class Experiment:
         return case.scenarios or self.config.scenarios
 
 
-def load_experiment(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Experiment:
-    """Read, validate and resolve an experiment file (``overrides`` replace top-level keys)."""
+def load_experiment(
+    path: str | Path,
+    overrides: Mapping[str, Any] | None = None,
+    cases: Sequence[str] = (),
+    runs: int | None = None,
+) -> Experiment:
+    """Read, validate and resolve an experiment file (``overrides`` replace top-level keys;
+    ``cases`` keeps only the cases of those labels; ``runs`` sets every case's run count)."""
     path = Path(path)
     raw = read_yaml(path)
     if not isinstance(raw, Mapping):
@@ -133,7 +139,25 @@ def load_experiment(path: str | Path, overrides: Mapping[str, Any] | None = None
         config = ExperimentConfig.model_validate(data)
     except ValidationError as err:
         raise ConfigError(f"{path}: {format_validation_error(err)}") from None
-    return resolve_experiment(config, path)
+    return resolve_experiment(_narrowed(config, path, cases, runs), path)
+
+
+def _narrowed(
+    config: ExperimentConfig, path: Path, cases: Sequence[str], runs: int | None
+) -> ExperimentConfig:
+    """Only the cases named (all if none), each with ``runs`` runs if given."""
+    labels = [c.label for c in config.cases]
+    unknown = [c for c in cases if c not in labels]
+    if unknown:
+        raise ConfigError(
+            f"{path}: no case labelled {', '.join(unknown)}; the cases are {', '.join(labels)}"
+        )
+    if runs is not None and runs < 1:
+        raise ConfigError(f"{path}: --runs must be at least 1, not {runs}")
+    kept = [c for c in config.cases if not cases or c.label in cases]
+    if runs is not None:
+        kept = [c.model_copy(update={"runs": runs}) for c in kept]
+    return config.model_copy(update={"cases": kept})
 
 
 def resolve_experiment(config: ExperimentConfig, path: Path) -> Experiment:
