@@ -8,11 +8,13 @@ numbers are printed (and kept in the output directory's runs.jsonl), never
 asserted.
 
     python benchmarks/searches.py --runs 30 --sizes 1 2 --output out/bench-searches
+    python benchmarks/searches.py --from-runs out/table2    # any experiment's records
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 from pathlib import Path
 
@@ -28,6 +30,38 @@ SEARCHES = [
 ]
 
 
+def report(rows: list[dict]) -> None:
+    """The table, per case and method in the order they appear in ``rows``."""
+    print(
+        f"\n{'case':>5} {'method':>10} {'runs':>4} {'makespan':>16} {'s/decision':>11} "
+        f"{'median':>8} {'calls/dec':>9} {'cache hit':>9} {'merged':>7}"
+    )
+    keys = list(dict.fromkeys((r["case"], r["method"]) for r in rows))
+    for case, method in keys:
+        rs = [r for r in rows if r["case"] == case and r["method"] == method]
+        ms = [r["makespan"] for r in rs]
+        se = statistics.stdev(ms) / len(ms) ** 0.5 if len(ms) > 1 else 0.0
+        decisions = sum(r["decisions"] for r in rs)
+        calls = sum(r["solver_calls"] for r in rs)
+        hits = sum(r["cache_hits"] for r in rs)
+        traj = sum(r["trajectories"] for r in rs)
+        merged = f"{sum(r['merged'] for r in rs) / traj:.0%}" if traj else "-"
+        print(
+            f"{case:>5} {method:>10} {len(rs):>4} {statistics.fmean(ms):9.1f} ± {se:4.1f} "
+            f"{statistics.fmean(r['planning_time_mean_s'] for r in rs):11.3f} "
+            f"{statistics.median(r['planning_time_median_s'] for r in rs):8.3f} "
+            f"{calls / max(decisions, 1):9.1f} "
+            f"{hits / max(calls + hits, 1):9.0%} {merged:>7}"
+        )
+
+
+def read_rows(path: Path) -> list[dict]:
+    """The records of a ``runs.jsonl`` (or of the one in a results directory)."""
+    if path.is_dir():
+        path = path / "runs.jsonl"
+    return [json.loads(x) for x in path.read_text().splitlines() if x.strip()]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -40,7 +74,16 @@ def main() -> None:
     parser.add_argument("--deterministic-time", type=float, default=1.0)
     parser.add_argument("--output", type=Path, default=Path("out/bench-searches"))
     parser.add_argument("--resume", action="store_true")
+    parser.add_argument(
+        "--from-runs",
+        type=Path,
+        nargs="*",
+        help="print the table of finished experiments (runs.jsonl or their directories)",
+    )
     args = parser.parse_args()
+    if args.from_runs:
+        report([r for p in args.from_runs for r in read_rows(p)])
+        return
 
     cases = [
         CaseConfig(
@@ -60,34 +103,7 @@ def main() -> None:
     )
     exp = resolve_experiment(config, Path.cwd() / "bench.yaml")
     run_experiment(exp, args.output, args.resume, args.executor, args.workers, figures=False)
-    rows = [
-        __import__("json").loads(x)
-        for x in (args.output / "runs.jsonl").read_text().splitlines()
-        if x
-    ]
-    print(
-        f"\n{'case':>5} {'method':>10} {'makespan':>16} {'s/decision':>11} {'median':>8} "
-        f"{'calls/dec':>9} {'cache hit':>9} {'merged':>7}"
-    )
-    for case in cases:
-        for s in SEARCHES:
-            rs = [r for r in rows if r["case"] == case.label and r["method"] == s["name"]]
-            if not rs:
-                continue
-            ms = [r["makespan"] for r in rs]
-            se = statistics.stdev(ms) / len(ms) ** 0.5 if len(ms) > 1 else 0.0
-            decisions = sum(r["decisions"] for r in rs)
-            calls = sum(r["solver_calls"] for r in rs)
-            hits = sum(r["cache_hits"] for r in rs)
-            traj = sum(r["trajectories"] for r in rs)
-            merged = f"{sum(r['merged'] for r in rs) / traj:.0%}" if traj else "-"
-            print(
-                f"{case.label:>5} {s['name']:>10} {statistics.fmean(ms):9.1f} ± {se:4.1f} "
-                f"{statistics.fmean(r['planning_time_mean_s'] for r in rs):11.3f} "
-                f"{statistics.median(r['planning_time_median_s'] for r in rs):8.3f} "
-                f"{calls / max(decisions, 1):9.1f} "
-                f"{hits / max(calls + hits, 1):9.0%} {merged:>7}"
-            )
+    report(read_rows(args.output))
 
 
 if __name__ == "__main__":

@@ -37,6 +37,7 @@ from hindsched.solvers.cpsat_lns import (
     Pool,
     improve,
     incumbent_of,
+    mode_literals,
 )
 from hindsched.solvers.dispatch import dispatch_schedule
 
@@ -410,13 +411,7 @@ class _Model:
                 size = m.new_int_var_from_domain(cp_model.Domain.from_values(sizes), f"d{i}")
                 e = m.new_int_var(sizes[0], max(sizes[0], self.horizon), f"e{i}")
                 iv = m.new_interval_var(s, size, e, f"t{i}")
-                lits: dict[int, Any] = {}
-                for k, d in modes:
-                    x = m.new_bool_var(f"x{i}_{k}")
-                    self.per_agent[k].append(
-                        m.new_optional_fixed_size_interval_var(s, d, x, f"t{i}_{k}")
-                    )
-                    lits[k] = x
+                lits = mode_literals(m, i, s, modes, self.per_agent)
                 m.add(size == sum(d * lits[k] for k, d in modes))
                 self.chosen.append(lits)
             self.start.append(s)

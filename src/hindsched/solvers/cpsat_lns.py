@@ -41,6 +41,7 @@ __all__ = [
     "Pool",
     "improve",
     "incumbent_of",
+    "mode_literals",
 ]
 
 
@@ -457,6 +458,23 @@ class _Lns:
         return solver
 
 
+def mode_literals(
+    model: cp_model.CpModel,
+    i: int,
+    start: Any,
+    modes: Sequence[tuple[int, int]],
+    per_agent: list[list[Any]],
+) -> dict[int, Any]:
+    """Task ``i``'s choice of agent: per mode ``(k, d)`` a literal and an optional
+    interval of size d at ``start`` on agent k's list (the whole model shares this)."""
+    lits: dict[int, Any] = {}
+    for k, d in modes:
+        x = model.new_bool_var(f"x{i}_{k}")
+        per_agent[k].append(model.new_optional_fixed_size_interval_var(start, d, x, f"t{i}_{k}"))
+        lits[k] = x
+    return lits
+
+
 class _SubModel:
     """CP-SAT model of one neighbourhood.
 
@@ -561,13 +579,7 @@ class _SubModel:
             shortest = min(d for _, d in modes)
             s = m.new_int_var(0, max(0, horizon - shortest), f"s{i}")
             e = m.new_int_var(shortest, max(shortest, horizon), f"e{i}")
-            lits: dict[int, Any] = {}
-            for k, d in modes:
-                x = m.new_bool_var(f"x{i}_{k}")
-                self.per_agent[k].append(
-                    m.new_optional_fixed_size_interval_var(s, d, x, f"t{i}_{k}")
-                )
-                lits[k] = x
+            lits = mode_literals(m, i, s, modes, self.per_agent)
             m.add(e == s + sum(d * lits[k] for k, d in modes))
             self.start[i], self.end[i], self.chosen[i] = s, e, lits
 
