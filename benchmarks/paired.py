@@ -1,0 +1,50 @@
+"""Paired comparison of an experiment's methods on common random numbers.
+
+Runs of the same case and index share their scenario, so the per-run difference
+``makespan(method) - makespan(proposed)`` removes the scenario's own spread; this
+prints its mean, standard error and the wins/ties/losses of the proposed method.
+
+    python benchmarks/paired.py out/table2 [--proposed ho]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from pathlib import Path
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("results", type=Path, nargs="+", help="results directories")
+    parser.add_argument("--proposed", default="ho")
+    args = parser.parse_args()
+    rows = [
+        json.loads(line)
+        for d in args.results
+        for line in (d / "runs.jsonl").read_text().splitlines()
+        if line.strip()
+    ]
+    by = {(r["case"], r["method"], r["run"]): r["makespan"] for r in rows}
+    print("| case | method | pairs | method − proposed | ± se | proposed better / same / worse |")
+    print("|---|---|---:|---:|---:|---|")
+    for case, method in dict.fromkeys((r["case"], r["method"]) for r in rows):
+        if method == args.proposed:
+            continue
+        runs = sorted(
+            k[2] for k in by if k[:2] == (case, method) and (case, args.proposed, k[2]) in by
+        )
+        d = [by[case, method, i] - by[case, args.proposed, i] for i in runs]
+        if not d:
+            continue
+        se = statistics.stdev(d) / len(d) ** 0.5 if len(d) > 1 else 0.0
+        won, same = sum(x > 0 for x in d), sum(x == 0 for x in d)
+        print(
+            f"| {case} | {method} | {len(d)} | {statistics.fmean(d):+.1f} | {se:.1f} "
+            f"| {won} / {same} / {len(d) - won - same} |"
+        )
+
+
+if __name__ == "__main__":
+    main()
