@@ -204,3 +204,27 @@ def test_killing_the_command_then_resuming_completes(tmp_path, how):
     data = rows(out)
     assert len(data) == 16 and len({key_of(r) for r in data}) == 16
     assert os.path.exists(out / "summary.md")
+
+
+PAPER_CONFIGS = sorted((Path(__file__).resolve().parents[2] / "configs" / "paper").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", PAPER_CONFIGS, ids=lambda p: p.stem)
+def test_every_shipped_paper_config_is_valid(path):
+    from hindsched.core.config import read_yaml
+    from hindsched.experiments.scalability import ScalabilityConfig, is_scalability
+
+    if is_scalability(path):
+        config = ScalabilityConfig.model_validate(read_yaml(path))
+        assert config.tasks and config.solvers
+        return
+    exp = load_experiment(path)
+    assert exp.config.proposed in {s.title for s in exp.config.searches}
+    # the paper's figures name cases and methods that exist
+    for case, figures in exp.config.paper.items():
+        assert case in {c.label for c in exp.config.cases}
+        assert set(figures) <= {s.title for s in exp.config.searches}
+
+
+def test_the_paper_configs_are_all_there():
+    assert {p.stem for p in PAPER_CONFIGS} >= {"quick", "table1", "table2", "table3", "ablation"}
