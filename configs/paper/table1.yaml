@@ -6,16 +6,16 @@ description: >
   constraint levels, from scratch and warm-started from the presolved start
   state's schedule, on the states the first joint action can lead to. The paper
   presolved for 120 s and took a 10-minute run as the best known; on two cores
-  we presolve 30 s and take a 60 s run (both cpsat with 2 workers), on the most
+  we presolve 20 s and take a 60 s run (both cpsat with 2 workers), on the most
   likely state the first joint action leads to (raise max_states for more).
 domain: {name: incapacitated}
 tasks: [40, 70, 120]
 constraint_levels: [low, medium, high]
 seeds: [0]
-presolve_s: 30
+presolve_s: 20
 best_known_s: 60
 best_known_solver: {name: cpsat, workers: 2}
-ladder_s: [0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 30]
+ladder_s: [0.1, 0.2, 0.5, 1, 2, 5, 10, 20]
 within: 0.05
 max_states: 1
 solvers:
