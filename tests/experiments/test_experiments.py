@@ -228,3 +228,47 @@ def test_every_shipped_paper_config_is_valid(path):
 
 def test_the_paper_configs_are_all_there():
     assert {p.stem for p in PAPER_CONFIGS} >= {"quick", "table1", "table2", "table3", "ablation"}
+
+
+SCALABILITY = """\
+kind: scalability
+name: tiny-table1
+domain: {name: incapacitated}
+tasks: [20]
+constraint_levels: [low, high]
+presolve_s: 0.5
+best_known_s: 1.0
+ladder_s: [0.05, 0.2, 1.0]
+within: 0.05
+max_states: 2
+solvers:
+  - {name: cpsat, workers: 1}
+  - {name: dispatch}
+"""
+
+
+def test_a_scalability_study_times_each_solver_against_the_best_known(tmp_path):
+    config = tmp_path / "table1.yaml"
+    config.write_text(SCALABILITY)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "hindsched", "experiment", str(config), "--output", str(out)]
+    proc = subprocess.run([*cmd, "--quiet"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    rows = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
+    # 2 levels x up to 2 next states x 2 solvers x cold/warm
+    assert len(rows) % 4 == 0 and 8 <= len(rows) <= 16
+    for r in rows:
+        assert r["best_known"] > 0
+        if r["time_to_within_s"] is not None:
+            assert r["reached"] <= r["best_known"] * 1.05
+            if r["best_known_status"] == "optimal":
+                assert r["reached"] >= r["best_known"]  # nothing beats a proven optimum
+    # cpsat with this much time reaches the best known everywhere (the best known is cpsat's)
+    assert all(r["time_to_within_s"] is not None for r in rows if r["solver"] == "cpsat")
+    assert "time to a schedule within 5%" in (out / "summary.md").read_text()
+    # resuming a finished study runs nothing again; --case is refused for studies
+    again = subprocess.run([*cmd, "--quiet", "--resume"], capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr
+    assert len((out / "runs.jsonl").read_text().splitlines()) == len(rows)
+    refused = subprocess.run([*cmd, "--case", "20"], capture_output=True, text=True)
+    assert refused.returncode == 2 and "--case" in refused.stderr

@@ -215,7 +215,6 @@ def run_scalability(
                             "best_known_status": str(known.status),
                             "time_to_within_s": None if took is None else round(took, 3),
                             "reached": reached,
-                            "n_failures": 0,
                         }
                         store.append(row)
                         progress.update(
