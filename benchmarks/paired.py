@@ -10,22 +10,26 @@ prints its mean, standard error and the wins/ties/losses of the proposed method.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
+import sys
 from pathlib import Path
+
+from hindsched.core.errors import InputError
+from hindsched.experiments.store import read_runs
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("results", type=Path, nargs="+", help="results directories")
+    parser.add_argument(
+        "results", type=Path, nargs="+", help="results directories (or their runs.jsonl)"
+    )
     parser.add_argument("--proposed", default="ho")
     args = parser.parse_args()
-    rows = [
-        json.loads(line)
-        for d in args.results
-        for line in (d / "runs.jsonl").read_text().splitlines()
-        if line.strip()
-    ]
+    try:
+        rows = [r for d in args.results for r in read_runs(d)]
+    except InputError as err:
+        print(f"paired.py: {err}", file=sys.stderr)
+        sys.exit(2)
     by = {(r["case"], r["method"], r["run"]): r["makespan"] for r in rows}
     print("| case | method | pairs | method − proposed | ± se | proposed better / same / worse |")
     print("|---|---|---:|---:|---:|---|")

@@ -14,13 +14,15 @@ asserted.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
+import sys
 from pathlib import Path
 
 from hindsched.core.config import PluginSpec
+from hindsched.core.errors import InputError
 from hindsched.experiments.config import CaseConfig, ExperimentConfig, resolve_experiment
 from hindsched.experiments.runner import run_experiment
+from hindsched.experiments.store import read_runs
 
 SEARCHES = [
     {"name": "reactive"},
@@ -55,13 +57,6 @@ def report(rows: list[dict]) -> None:
         )
 
 
-def read_rows(path: Path) -> list[dict]:
-    """The records of a ``runs.jsonl`` (or of the one in a results directory)."""
-    if path.is_dir():
-        path = path / "runs.jsonl"
-    return [json.loads(x) for x in path.read_text().splitlines() if x.strip()]
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -82,7 +77,12 @@ def main() -> None:
     )
     args = parser.parse_args()
     if args.from_runs:
-        report([r for p in args.from_runs for r in read_rows(p)])
+        try:
+            rows = [r for p in args.from_runs for r in read_runs(p)]
+        except InputError as err:
+            print(f"searches.py: {err}", file=sys.stderr)
+            sys.exit(2)
+        report(rows)
         return
 
     cases = [
@@ -103,7 +103,7 @@ def main() -> None:
     )
     exp = resolve_experiment(config, Path.cwd() / "bench.yaml")
     run_experiment(exp, args.output, args.resume, args.executor, args.workers, figures=False)
-    report(read_rows(args.output))
+    report(read_runs(args.output))
 
 
 if __name__ == "__main__":

@@ -15,7 +15,7 @@ from typing import IO, Any
 from hindsched.core.errors import InputError
 from hindsched.experiments.specs import key_of
 
-__all__ = ["ResultStore"]
+__all__ = ["ResultStore", "read_runs"]
 
 
 class ResultStore:
@@ -38,24 +38,7 @@ class ResultStore:
             raise InputError(f"{directory}: cannot write: {err.strerror or err}") from None
 
     def _read(self) -> list[dict[str, Any]]:
-        rows = []
-        text = self.path.read_text(encoding="utf-8")
-        lines = text.split("\n")
-        for n, line in enumerate(lines, 1):
-            if not line.strip():
-                continue
-            try:
-                row = json.loads(line)
-            except json.JSONDecodeError:
-                if n == len(lines):  # the half-written last line of a killed run
-                    break
-                raise InputError(f"{self.path}:{n}: not a JSON line") from None
-            if row.get("config_hash") != self.hash:
-                raise InputError(
-                    f"{self.path}: written by a different configuration (hash "
-                    f"{row.get('config_hash')}, now {self.hash}); use another --output"
-                )
-            rows.append(row)
+        rows, text = _read_lines(self.path, self.hash)
         if text and not text.endswith("\n"):
             # drop the broken tail so appended lines start clean
             good = "".join(json.dumps(r, separators=(",", ":")) + "\n" for r in rows)
@@ -82,3 +65,38 @@ class ResultStore:
     def close(self) -> None:
         """Close the file."""
         self._fh.close()
+
+
+def read_runs(path: Path) -> list[dict[str, Any]]:
+    """The records of a ``runs.jsonl`` (or of the one in a results directory), without
+    the half-written last line of a run still going or killed."""
+    if path.is_dir():
+        path = path / "runs.jsonl"
+    try:
+        return _read_lines(path, None)[0]
+    except OSError as err:
+        raise InputError(f"{path}: cannot read: {err.strerror or err}") from None
+
+
+def _read_lines(path: Path, config_hash: str | None) -> tuple[list[dict[str, Any]], str]:
+    """The records and the file's text; with ``config_hash``, records of another
+    configuration are refused."""
+    rows = []
+    text = path.read_text(encoding="utf-8")
+    lines = text.split("\n")
+    for n, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            if n == len(lines):  # the half-written last line of a killed run
+                break
+            raise InputError(f"{path}:{n}: not a JSON line") from None
+        if config_hash is not None and row.get("config_hash") != config_hash:
+            raise InputError(
+                f"{path}: written by a different configuration (hash "
+                f"{row.get('config_hash')}, now {config_hash}); use another --output"
+            )
+        rows.append(row)
+    return rows, text

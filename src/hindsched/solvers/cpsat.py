@@ -158,7 +158,8 @@ class CpSatSolver(Solver):
     def _lns_applies(self, problem: SchedulingProblem) -> bool:
         """Never on the small problems the searches solve by the hundred (the whole
         model is best there), nor when the whole model gets the whole limit, nor with
-        blocks (which neither model knows yet)."""
+        blocks (the whole model has them; the LNS submodel and its semi-active
+        schedules do not)."""
         movable = len(problem.tasks) - len(problem.running)
         return (
             self.options.lns
