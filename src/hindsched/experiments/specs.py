@@ -23,7 +23,7 @@ from hindsched.core.simulator import RunResult, simulate
 from hindsched.experiments.config import Experiment
 from hindsched.instances import load_instance
 
-__all__ = ["PluginData", "RunSpec", "execute", "expand", "key_of", "record"]
+__all__ = ["PluginData", "RunSpec", "execute", "expand", "instance", "key_of", "record"]
 
 PluginData = tuple[str, str]
 """A plugin as ``(name, options as canonical JSON)``: hashable and picklable."""
@@ -125,6 +125,11 @@ def _setup(domain: PluginData | None, problem: str | None) -> tuple[Domain, Prob
     )
     prob = load_instance(Path(problem)) if problem is not None else dom.generate()
     return dom, prob
+
+
+def instance(spec: RunSpec) -> tuple[Domain, Problem]:
+    """The domain and problem of a run (built once per process and case)."""
+    return _setup(spec.domain, spec.problem)
 
 
 def execute(spec: RunSpec) -> dict[str, Any]:
