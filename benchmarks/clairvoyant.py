@@ -17,11 +17,13 @@ It is a benchmark: numbers are printed, never asserted.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
+import multiprocessing
+import signal
 import statistics
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +53,20 @@ def bound_of(spec: RunSpec, time_limit_s: float) -> dict[str, Any]:
         "cases": b.cases,
         "time_s": round(time.perf_counter() - began, 3),
     }
+
+
+def _drop_partial_line(path: Path) -> None:
+    """Cut a half-written last line (a run killed while writing) before appending."""
+    if not path.exists():
+        return
+    data = path.read_bytes()
+    if data and not data.endswith(b"\n"):
+        path.write_bytes(data[: data.rfind(b"\n") + 1])
+
+
+def _ignore_sigint() -> None:
+    """Workers leave Ctrl-C to the main process, which stops them."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def compare(bounds: list[dict[str, Any]], rows: list[dict[str, Any]], baseline: str) -> None:
@@ -104,11 +120,12 @@ def main() -> None:
     have = {(b["case"], b["run"]) for b in done}
     todo = [s for s in expand(exp) if s.method == first and (s.case, s.run) not in have]
     args.output.parent.mkdir(parents=True, exist_ok=True)
+    _drop_partial_line(args.output)
+    pool = multiprocessing.Pool(args.workers, initializer=_ignore_sigint)
     try:
-        with ProcessPoolExecutor(args.workers) as pool, args.output.open("a") as out:
-            futures = [pool.submit(bound_of, s, args.time_limit) for s in todo]
-            for n, future in enumerate(futures, 1):
-                record = future.result()
+        with args.output.open("a") as out:
+            solve = functools.partial(bound_of, time_limit_s=args.time_limit)
+            for n, record in enumerate(pool.imap_unordered(solve, todo), 1):
                 out.write(json.dumps(record) + "\n")
                 out.flush()
                 done.append(record)
@@ -117,12 +134,17 @@ def main() -> None:
                     f"bound {record['bound']} ({record['cases']} cases, {record['time_s']} s)",
                     file=sys.stderr,
                 )
+        pool.close()
     except KeyboardInterrupt:
+        pool.terminate()
         print("clairvoyant.py: interrupted; rerun to resume", file=sys.stderr)
         sys.exit(130)
     except HindschedError as err:
+        pool.terminate()
         print(f"clairvoyant.py: {err}", file=sys.stderr)
         sys.exit(2)
+    finally:
+        pool.join()
     wanted = {(s.case, s.run) for s in expand(exp)}
     bounds = [b for b in done if (b["case"], b["run"]) in wanted]
     for case in dict.fromkeys(b["case"] for b in bounds):

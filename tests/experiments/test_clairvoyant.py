@@ -148,6 +148,8 @@ def test_the_benchmark_bounds_a_small_experiment_and_resumes(tmp_path):
     first = subprocess.run([*cmd, "--runs", "2"], capture_output=True, text=True, check=False)
     assert first.returncode == 0, first.stderr
     assert len(out.read_text().splitlines()) == 2
+    with out.open("a") as f:
+        f.write('{"case": "small", "ru')  # killed while writing the next line
     again = subprocess.run(cmd, capture_output=True, text=True, check=False)
     assert again.returncode == 0, again.stderr
     lines = out.read_text().splitlines()
