@@ -32,7 +32,7 @@ from hindsched.core.plugins import get_plugin
 from hindsched.experiments.clairvoyant import clairvoyant_bound
 from hindsched.experiments.config import load_experiment
 from hindsched.experiments.specs import RunSpec, expand, instance
-from hindsched.experiments.store import read_runs
+from hindsched.experiments.store import read_runs, repaired_runs
 
 
 def bound_of(spec: RunSpec, time_limit_s: float) -> dict[str, Any]:
@@ -46,6 +46,7 @@ def bound_of(spec: RunSpec, time_limit_s: float) -> dict[str, Any]:
         "run": spec.run,
         "seed": spec.scenario.seed,
         "problem": problem.name,
+        "instance": _identity(spec),
         "bound": b.lower_bound,
         "makespan": b.makespan,
         "optimal": b.optimal,
@@ -55,46 +56,44 @@ def bound_of(spec: RunSpec, time_limit_s: float) -> dict[str, Any]:
     }
 
 
-def _drop_partial_line(path: Path) -> None:
-    """Cut a half-written last line (a run killed while writing) before appending."""
-    if not path.exists():
-        return
-    data = path.read_bytes()
-    if data and not data.endswith(b"\n"):
-        path.write_bytes(data[: data.rfind(b"\n") + 1])
-
-
 def _ignore_sigint() -> None:
     """Workers leave Ctrl-C to the main process, which stops them."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _run_of(r: dict[str, Any]) -> tuple[str, int, int, str]:
+    """What a bound and a method's run share when they are of the same instance and
+    scenario (both records carry these)."""
+    return (r["case"], r["run"], r["seed"], r["problem"])
+
+
+def _identity(spec: RunSpec) -> str:
+    """The full identity of a run's instance and scenario, kept with its bound."""
+    return json.dumps([spec.case, spec.run, spec.scenario.seed, spec.domain, spec.problem])
+
+
 def compare(bounds: list[dict[str, Any]], rows: list[dict[str, Any]], baseline: str) -> None:
-    """Per case: each method's mean beside the mean bound of the same runs."""
-    by_run = {(b["case"], b["run"]): b["bound"] for b in bounds}
+    """Per case: each method's mean beside the mean bound of the same runs (runs of
+    another instance or scenario are left out)."""
+    bound = {_run_of(b): b["bound"] for b in bounds}
+    rows = [r for r in rows if _run_of(r) in bound]
+    base = {_run_of(r): r["makespan"] for r in rows if r["method"] == baseline}
     print(
         f"| case | method | runs | mean makespan | mean bound | above bound | {baseline}'s room |"
     )
     print("|---|---|---:|---:|---:|---:|---:|")
     for case, method in dict.fromkeys((r["case"], r["method"]) for r in rows):
         rs = [r for r in rows if (r["case"], r["method"]) == (case, method)]
-        rs = [r for r in rs if (case, r["run"]) in by_run]
-        if not rs:
-            continue
-        base = {
-            r["run"]: r["makespan"]
-            for r in rows
-            if (r["case"], r["method"]) == (case, baseline) and (case, r["run"]) in by_run
-        }
+        runs = [_run_of(r) for r in rs]
         mean = statistics.fmean(r["makespan"] for r in rs)
-        bound = statistics.fmean(by_run[case, r["run"]] for r in rs)
+        lower = statistics.fmean(bound[k] for k in runs)
         room = "-"
-        if all(r["run"] in base for r in rs):
-            b_mean = statistics.fmean(base[r["run"]] for r in rs)
-            room = f"{(b_mean - bound) / b_mean:.1%}"
+        if all(k in base for k in runs):
+            b_mean = statistics.fmean(base[k] for k in runs)
+            room = f"{(b_mean - lower) / b_mean:.1%}"
         print(
-            f"| {case} | {method} | {len(rs)} | {mean:.1f} | {bound:.1f} "
-            f"| {(mean - bound) / bound:+.1%} | {room} |"
+            f"| {case} | {method} | {len(runs)} | {mean:.1f} | {lower:.1f} "
+            f"| {(mean - lower) / lower:+.1%} | {room} |"
         )
 
 
@@ -112,15 +111,15 @@ def main() -> None:
     try:
         exp = load_experiment(args.config, cases=args.case, runs=args.runs)
         rows = [r for p in args.compare for r in read_runs(p)]
-        done = read_runs(args.output) if args.output.exists() else []
+        done = repaired_runs(args.output) if args.output.exists() else []
     except (InputError, OSError) as err:
         print(f"clairvoyant.py: {err}", file=sys.stderr)
         sys.exit(2)
     first = exp.searches[0].label or exp.searches[0].name
-    have = {(b["case"], b["run"]) for b in done}
-    todo = [s for s in expand(exp) if s.method == first and (s.case, s.run) not in have]
+    specs = [s for s in expand(exp) if s.method == first]
+    have = {b.get("instance") for b in done}
+    todo = [s for s in specs if _identity(s) not in have]
     args.output.parent.mkdir(parents=True, exist_ok=True)
-    _drop_partial_line(args.output)
     pool = multiprocessing.Pool(args.workers, initializer=_ignore_sigint)
     try:
         with args.output.open("a") as out:
@@ -145,8 +144,8 @@ def main() -> None:
         sys.exit(2)
     finally:
         pool.join()
-    wanted = {(s.case, s.run) for s in expand(exp)}
-    bounds = [b for b in done if (b["case"], b["run"]) in wanted]
+    wanted = {_identity(s) for s in specs}
+    bounds = [b for b in done if b.get("instance") in wanted]
     for case in dict.fromkeys(b["case"] for b in bounds):
         bs = [b for b in bounds if b["case"] == case]
         mean = statistics.fmean(b["bound"] for b in bs)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -148,12 +149,15 @@ def test_the_benchmark_bounds_a_small_experiment_and_resumes(tmp_path):
     first = subprocess.run([*cmd, "--runs", "2"], capture_output=True, text=True, check=False)
     assert first.returncode == 0, first.stderr
     assert len(out.read_text().splitlines()) == 2
+    other = {"case": "small", "run": 2, "seed": 2, "problem": "p", "instance": "another"}
     with out.open("a") as f:
+        f.write(json.dumps({**other, "bound": 1}) + "\n")  # another experiment's run 2
         f.write('{"case": "small", "ru')  # killed while writing the next line
     again = subprocess.run(cmd, capture_output=True, text=True, check=False)
     assert again.returncode == 0, again.stderr
     lines = out.read_text().splitlines()
-    assert len(lines) == 3 and "[1/1]" in again.stderr  # only the missing run was solved
+    assert len(lines) == 4 and "[1/1]" in again.stderr  # only the missing run was solved
+    assert all(json.loads(line) for line in lines)  # the broken line is gone
     assert "case small: 3 runs" in again.stdout
 
 

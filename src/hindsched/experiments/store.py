@@ -15,7 +15,7 @@ from typing import IO, Any
 from hindsched.core.errors import InputError
 from hindsched.experiments.specs import key_of
 
-__all__ = ["ResultStore", "read_runs"]
+__all__ = ["ResultStore", "read_runs", "repaired_runs"]
 
 
 class ResultStore:
@@ -38,14 +38,7 @@ class ResultStore:
             raise InputError(f"{directory}: cannot write: {err.strerror or err}") from None
 
     def _read(self) -> list[dict[str, Any]]:
-        rows, text = _read_lines(self.path, self.hash)
-        if text and not text.endswith("\n"):
-            # drop the broken tail so appended lines start clean
-            good = "".join(json.dumps(r, separators=(",", ":")) + "\n" for r in rows)
-            tmp = self.path.with_suffix(".jsonl.tmp")
-            tmp.write_text(good, encoding="utf-8")
-            os.replace(tmp, self.path)
-        return rows
+        return repaired_runs(self.path, self.hash)
 
     def done(self) -> set[tuple[str, str, int]]:
         """Keys of the runs already stored."""
@@ -76,6 +69,19 @@ def read_runs(path: Path) -> list[dict[str, Any]]:
         return _read_lines(path, None)[0]
     except OSError as err:
         raise InputError(f"{path}: cannot read: {err.strerror or err}") from None
+
+
+def repaired_runs(path: Path, config_hash: str | None = None) -> list[dict[str, Any]]:
+    """The records of a JSON-lines file about to be appended to; a half-written last
+    line is cut from the file too, so appended lines start clean (with ``config_hash``,
+    records of another configuration are refused)."""
+    rows, text = _read_lines(path, config_hash)
+    if text and not text.endswith("\n"):
+        good = "".join(json.dumps(r, separators=(",", ":")) + "\n" for r in rows)
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(good, encoding="utf-8")
+        os.replace(tmp, path)
+    return rows
 
 
 def _read_lines(path: Path, config_hash: str | None) -> tuple[list[dict[str, Any]], str]:
