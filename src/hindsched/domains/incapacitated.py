@@ -35,8 +35,9 @@ attempt included). Once the failure happens the triple becomes the pair.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from typing import Annotated, Any, ClassVar
+from typing import Annotated, Any, ClassVar, Literal
 
+import numpy as np
 from pydantic import Field, model_validator
 from pydantic_core import PydanticCustomError
 
@@ -47,8 +48,12 @@ from hindsched.core.model import Problem, Task
 from hindsched.core.options import PluginOptions
 from hindsched.core.state import SUCCESS, State
 from hindsched.domains.assembly import (
+    MERGE,
+    TEST,
     AssemblyDomain,
+    AssemblyTemplate,
     TeamOptions,
+    TemplateTask,
     build_template,
     human_duration,
     pick_positions,
@@ -59,15 +64,29 @@ from hindsched.domains.assembly import (
     team,
 )
 
-__all__ = ["IncapacitatedDomain", "IncapacitatedOptions"]
+__all__ = ["REGIMES", "IncapacitatedDomain", "IncapacitatedOptions"]
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 RECOVERY, REDO = "recovery", "redo"
 _CACHE_SIZE = 4096
 
 
+REGIMES: dict[str, dict[str, Any]] = {
+    "mild": {},
+    "paper": {"recovery_range": (30, 50)},
+}
+"""Option presets (issue 10.3): ``mild`` is the defaults; ``paper`` is calibrated on the room
+reactive replanning leaves above the clairvoyant bound (see the module docstring)."""
+
+
 class IncapacitatedOptions(TeamOptions):
     """Options of the incapacitated-robot domain."""
+
+    regime: Literal["paper", "mild"] = Field(
+        default="mild",
+        description="option preset: mild (the defaults) or paper (calibrated to the room the "
+        "paper's margins need); explicit options override it",
+    )
 
     failable: int = Field(default=4, ge=0, description="robot tasks per assembly that can fail")
     failure_range: tuple[Probability, Probability] = Field(
@@ -81,9 +100,22 @@ class IncapacitatedOptions(TeamOptions):
         default=None, description="base duration range of a recovery (default: the template's)"
     )
     redo_can_fail: bool = Field(default=True, description="a redo fails like the original")
+    failable_at: Literal["any", "bottleneck"] = Field(
+        default="any",
+        description="failable tasks among all robot tasks, or among merges, tests and "
+        "tasks of sequential groups (bottleneck)",
+    )
 
     def designated_per_assembly(self) -> int:
         return self.human_only + self.failable
+
+    @model_validator(mode="before")
+    @classmethod
+    def _preset(cls, data: Any) -> Any:
+        # the preset fills only the keys the user did not give
+        if isinstance(data, Mapping) and data.get("regime") in REGIMES:
+            return {**REGIMES[str(data["regime"])], **data}
+        return data
 
     @model_validator(mode="after")
     def _ranges(self) -> IncapacitatedOptions:
@@ -129,7 +161,7 @@ class IncapacitatedDomain(AssemblyDomain):
         tasks = []
         for members in template.by_assembly().values():
             human_only = pick_positions(team_rng, len(members), opts.human_only)
-            failable = pick_positions(team_rng, len(members), opts.failable, human_only)
+            failable = _failable_positions(team_rng, members, template, opts, human_only)
             for i, t in enumerate(members):
                 shared = bool(team_rng.random() < opts.shared_fraction)
                 robot = robots[int(team_rng.integers(len(robots)))]
@@ -228,6 +260,29 @@ class IncapacitatedDomain(AssemblyDomain):
             base = round_half_up((opts.min_duration + opts.max_duration) / 2)
             duration = human_duration(base, opts.human_factor)
         return {h: duration for h in humans}
+
+
+def _failable_positions(
+    rng: np.random.Generator,
+    members: list[TemplateTask],
+    template: AssemblyTemplate,
+    opts: IncapacitatedOptions,
+    human_only: set[int],
+) -> set[int]:
+    """Positions of an assembly's failable tasks. ``bottleneck``: merges, tests and tasks
+    of sequential groups first (Fig. 7: a failure there stops its successors), topped up
+    from the other robot tasks when there are fewer of them than ``failable``."""
+    if opts.failable_at == "any":
+        return pick_positions(rng, len(members), opts.failable, human_only)
+    pool = {
+        i
+        for i, t in enumerate(members)
+        if i not in human_only and (t.kind in (MERGE, TEST) or t.group in template.sequential)
+    }
+    if len(pool) >= opts.failable:
+        outside = set(range(len(members))) - pool
+        return pick_positions(rng, len(members), opts.failable, outside)
+    return pool | pick_positions(rng, len(members), opts.failable - len(pool), human_only | pool)
 
 
 def _assembly_of(t: Task) -> dict[str, object]:
