@@ -8,7 +8,7 @@ description: >
   presolved for 120 s and took a 10-minute run as the best known; on two cores
   we presolve 20 s and take a 60 s run (both cpsat with 2 workers), on the most
   likely state the first joint action leads to (raise max_states for more).
-domain: {name: incapacitated}
+domain: {name: incapacitated, regime: paper}
 tasks: [40, 70, 120]
 constraint_levels: [low, medium, high]
 seeds: [0]

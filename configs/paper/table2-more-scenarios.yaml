@@ -5,19 +5,20 @@ description: >
   hindsight optimizations, to tell the methods apart from scenario noise (with 6
   scenarios per instance, whether a failure-prone attempt happens to fail
   decides most of the differences). MCTS is left out: it is far behind at 30 runs.
+  Paper regime (`regime: paper`); `ho-alg2-relucb` as in table2.yaml.
 solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
 cases:
-  - {label: "26", domain: {name: incapacitated, assemblies: 1, seed: 100}, instances: 5}
+  - {label: "26", domain: {name: incapacitated, regime: paper, assemblies: 1, seed: 100}, instances: 5}
 searches:
   - {name: reactive}
   - {name: lookahead}
-  - {name: ho, label: ho-paper, exploration_calls: 20, exploitation_calls: 40,
-     unexplored: ignore, reuse_tree: false}
+  - {name: ho, label: ho-alg2-relucb, exploration_calls: 20, exploitation_calls: 40,
+     unexplored: ignore, reuse_tree: false, min_path_prob: 0}
   - {name: ho, exploration_calls: 20, exploitation_calls: 40}
 runs: 150
 seed: 0
 proposed: ho
 gantt: [reactive, ho]
 paper:
-  "26": {reactive: 264, lookahead: 237, ho-paper: 231, ho: 231}
+  "26": {reactive: 264, lookahead: 237, ho-alg2-relucb: 231, ho: 231}
 executor: {name: process, workers: 2}

@@ -13,15 +13,15 @@ searches:
   - {name: reactive}
   - {name: mcts, iterations: 300}
   - {name: lookahead}
-  - {name: ho, label: ho-paper, exploration_calls: 10, exploitation_calls: 30,
-     unexplored: ignore, reuse_tree: false}
+  - {name: ho, label: ho-alg2-relucb, exploration_calls: 10, exploitation_calls: 30,
+     unexplored: ignore, reuse_tree: false, min_path_prob: 0}
   - {name: ho, exploration_calls: 10, exploitation_calls: 30}
 runs: 11
 scenarios: predefined
 proposed: ho
 gantt: [reactive, ho]
 paper:
-  "30": {reactive: 368, mcts: 352, lookahead: 341, ho-paper: 339, ho: 339}
-  "50": {reactive: 461, mcts: 446, lookahead: 427, ho-paper: 394, ho: 394}
-  "100": {reactive: 726, mcts: 710, lookahead: 670, ho-paper: 648, ho: 648}
+  "30": {reactive: 368, mcts: 352, lookahead: 341, ho-alg2-relucb: 339, ho: 339}
+  "50": {reactive: 461, mcts: 446, lookahead: 427, ho-alg2-relucb: 394, ho: 394}
+  "100": {reactive: 726, mcts: 710, lookahead: 670, ho-alg2-relucb: 648, ho: 648}
 executor: {name: process, workers: 2}

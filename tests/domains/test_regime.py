@@ -4,8 +4,10 @@ failable tasks."""
 from __future__ import annotations
 
 from collections import Counter
+from pathlib import Path
 
 import pytest
+import yaml
 from domain_checks import check_run
 
 from hindsched.core.domain import Scenario
@@ -92,3 +94,24 @@ def test_paper_regime_runs_are_valid_executions_with_long_resets():
         assert all(e.end - e.start >= human_duration(30, 1.5) for e in recovers)
         failures += len(result.failures)
     assert failures > 0, "failure probability 0.5 on four tasks makes some fail"
+
+
+def _incapacitated_domains(node):
+    if isinstance(node, dict):
+        if node.get("name") == "incapacitated":
+            yield node
+        for v in node.values():
+            yield from _incapacitated_domains(v)
+    elif isinstance(node, list):
+        for v in node:
+            yield from _incapacitated_domains(v)
+
+
+def test_every_shipped_paper_config_runs_the_paper_regime():
+    configs = sorted((Path(__file__).resolve().parents[2] / "configs" / "paper").glob("*.yaml"))
+    found = 0
+    for path in configs:
+        for d in _incapacitated_domains(yaml.safe_load(path.read_text())):
+            assert d.get("regime") == "paper", path.name
+            found += 1
+    assert found >= 5

@@ -1,0 +1,22 @@
+name: table2-room
+description: >
+  Room rows of Table II: reactive replanning alone on the incapacitated domain
+  in both regimes (paper: resets calibrated to the paper's margins; mild: the
+  domain's defaults), 26, 52 and 78 tasks (one, two and three assemblies), the
+  5 Table II instances (seeds 100-104) x 30 scenarios each. The clairvoyant
+  bounds of the same scenarios: benchmarks/clairvoyant.py with this config.
+solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
+cases:
+  - {label: paper-26, domain: {name: incapacitated, regime: paper, assemblies: 1, seed: 100}, instances: 5}
+  - {label: paper-52, domain: {name: incapacitated, regime: paper, assemblies: 2, seed: 100}, instances: 5}
+  - {label: paper-78, domain: {name: incapacitated, regime: paper, assemblies: 3, seed: 100}, instances: 5}
+  - {label: mild-26, domain: {name: incapacitated, regime: mild, assemblies: 1, seed: 100}, instances: 5}
+  - {label: mild-52, domain: {name: incapacitated, regime: mild, assemblies: 2, seed: 100}, instances: 5}
+  - {label: mild-78, domain: {name: incapacitated, regime: mild, assemblies: 3, seed: 100}, instances: 5}
+searches:
+  - {name: reactive}
+runs: 150
+seed: 0
+proposed: reactive
+gantt: [reactive, reactive]
+executor: {name: process, workers: 2}
