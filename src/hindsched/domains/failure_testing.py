@@ -213,6 +213,14 @@ class FailureTestingDomain(Domain):
         failed = tuple(c for c, p, _ in risks if scenario.draw(c) < p)
         return _outcome_for(d, risks, failed, self.options.max_joint_failures)
 
+    def fails_in(self, state: State, task: str, agent: str, scenario: Scenario) -> bool:
+        """Whether ``scenario`` makes ``agent`` doing ``task`` fail, latently: the attempt ends
+        nominally, but its covering test will fail with it (what :meth:`realize` decides at
+        the test). A test itself fails only through the attempts it covers. Used by the
+        clairvoyant bound (``hindsched.experiments.clairvoyant``)."""
+        t = state.problem.task(task)
+        return t.kind != TEST and scenario.draw(task) < t.failure_prob(agent)
+
     # -- F(tau, T, HTN) -----------------------------------------------------------------------
     def contingency(self, state: State, task: str, agent: str, outcome: Outcome) -> Problem:
         """Fig. 6b: ``seq(x, x/rework, reassembly copies, x/retest)`` in place of the test."""

@@ -12,10 +12,14 @@ can beat on that scenario, whatever it knows: a lower bound on the expected
 makespan of every policy, and on how far any search can get ahead of reactive
 replanning.
 
-The bound is exact for domains where an attempt's failure is that attempt's own
-outcome (``incapacitated``, problem files). Where failures are latent and show at a
-later test (``failure_testing``), no attempt has a failing outcome of its own, so
-the bound reduces to the failure-free optimum: still a lower bound, but a loose one.
+An attempt is a candidate when the scenario fails it: its own outcome is a failure
+(``incapacitated``, problem files), or — for a domain with a ``fails_in(state, task,
+agent, scenario)`` method — it fails latently. In ``failure_testing`` (Sec. III-D) a
+failing attempt ends normally and shows at its covering test; knowing the draws, its
+rework, reassembly copy and re-test are anticipated after that test (the domain's
+``anticipate``, the mitigation of eq. 13), or the attempt is handed to an agent whose
+draw passes (eq. 14). A reassembly copy has its own draw, so it brings its own
+candidates, like a redo.
 """
 
 from __future__ import annotations
@@ -89,9 +93,18 @@ def _first_candidate(
             attempt = (task.id, agent)
             if attempt in avoided:
                 continue
-            if not domain.realize(state, task.id, agent, scenario).nominal:
+            if fails(domain, state, task.id, agent, scenario):
                 return attempt
     return None
+
+
+def fails(domain: Domain, state: State, task: str, agent: str, scenario: Scenario) -> bool:
+    """Whether ``scenario`` fails ``agent`` doing ``task``: latently, if the domain says so
+    (``fails_in``), else by the attempt's own outcome."""
+    latent = getattr(domain, "fails_in", None)
+    if latent is not None:
+        return bool(latent(state, task, agent, scenario))
+    return not domain.realize(state, task, agent, scenario).nominal
 
 
 def clairvoyant_bound(
