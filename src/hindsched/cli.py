@@ -161,7 +161,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         raise InputError(f"{args.config}: name at least one search under 'searches'")
     if cfg.domain is None and cfg.problem is None:
         raise InputError(f"{args.config}: give a domain or a problem to simulate")
-    case = CaseConfig(label="run", domain=cfg.domain, problem=cfg.problem)
+    case = CaseConfig(label="run", domain=cfg.domain, problem=cfg.problem, bound=False)
     experiment = ExperimentConfig(
         name=Path(args.config).stem,
         cases=[case],

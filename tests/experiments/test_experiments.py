@@ -223,7 +223,8 @@ def test_every_shipped_paper_config_is_valid(path):
     # the paper's figures name cases and methods that exist
     for case, figures in exp.config.paper.items():
         assert case in {c.label for c in exp.config.cases}
-        assert set(figures) <= {s.title for s in exp.config.searches}
+        named = set(figures.makespan) | set(figures.improvement)
+        assert named <= {s.title for s in exp.config.searches}
 
 
 def test_the_paper_configs_are_all_there():

@@ -24,6 +24,7 @@ candidates, like a redo.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -35,7 +36,13 @@ from hindsched.core.scheduling import determinize
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
 
-__all__ = ["ClairvoyantBound", "clairvoyant_bound", "clairvoyant_cases"]
+__all__ = [
+    "BoundTimeLimit",
+    "ClairvoyantBound",
+    "clairvoyant_bound",
+    "clairvoyant_cases",
+    "fails",
+]
 
 Case = tuple[frozenset[Attempt], frozenset[Attempt]]
 """A way to meet a scenario: the candidate attempts made (they fail), those avoided."""
@@ -53,6 +60,8 @@ class ClairvoyantBound:
     lower_bound: int
     failing: tuple[Attempt, ...]
     cases: int
+    avoided: tuple[Attempt, ...] = ()
+    """The failing attempts the best clairvoyant schedule avoids (where prevention pays)."""
 
     @property
     def optimal(self) -> bool:
@@ -107,16 +116,24 @@ def fails(domain: Domain, state: State, task: str, agent: str, scenario: Scenari
     return not domain.realize(state, task, agent, scenario).nominal
 
 
+class BoundTimeLimit(HindschedError):
+    """Solving every case of a scenario took longer than the budget given."""
+
+
 def clairvoyant_bound(
     problem: Problem,
     domain: Domain,
     solver: Solver,
     scenario: Scenario,
     time_limit_s: float | None = None,
+    budget_s: float | None = None,
 ) -> ClairvoyantBound:
-    """Solve every case of ``scenario`` (see the module docstring) and keep the best."""
+    """Solve every case of ``scenario`` (see the module docstring) and keep the best;
+    ``time_limit_s`` limits each solve, ``budget_s`` all of them together (wall clock: past
+    it, :class:`BoundTimeLimit` is raised rather than a weaker bound returned)."""
     root = State.initial(problem)
-    best: tuple[int, tuple[Attempt, ...]] | None = None
+    deadline = None if budget_s is None else time.perf_counter() + budget_s
+    best: tuple[int, tuple[Attempt, ...], tuple[Attempt, ...]] | None = None
     lower: int | None = None
     count = 0
     for failing, avoided in clairvoyant_cases(problem, domain, scenario):
@@ -124,7 +141,15 @@ def clairvoyant_bound(
         determinized = determinize(root, domain, failing, avoided)
         if determinized.infeasibility() is not None:
             continue  # an avoided attempt was the task's only way
-        schedule = solver.solve(determinized, time_limit_s=time_limit_s)
+        limit = time_limit_s
+        if deadline is not None:
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                raise BoundTimeLimit(_over(scenario, budget_s, count))
+            limit = left if limit is None else min(limit, left)
+        schedule = solver.solve(determinized, time_limit_s=limit)
+        if deadline is not None and time.perf_counter() > deadline:
+            raise BoundTimeLimit(_over(scenario, budget_s, count))
         if schedule.status is Status.INFEASIBLE:
             continue
         if not schedule.has_solution or schedule.makespan is None:
@@ -138,7 +163,14 @@ def clairvoyant_bound(
             bound = max(schedule.lower_bound or 0, determinized.lower_bound())
         lower = bound if lower is None else min(lower, bound)
         if best is None or schedule.makespan < best[0]:
-            best = (schedule.makespan, tuple(sorted(failing)))
+            best = (schedule.makespan, tuple(sorted(failing)), tuple(sorted(avoided)))
     if best is None or lower is None:
         raise HindschedError(f"clairvoyant bound of {scenario.name}: every case is infeasible")
-    return ClairvoyantBound(best[0], lower, best[1], count)
+    return ClairvoyantBound(best[0], lower, best[1], count, best[2])
+
+
+def _over(scenario: Scenario, budget_s: float | None, count: int) -> str:
+    return (
+        f"clairvoyant bound of {scenario.name or scenario.seed}: over its time limit of "
+        f"{budget_s:g} s after {count} case(s)"
+    )

@@ -9,8 +9,14 @@ cases:
 searches: [{name: reactive}, {name: mcts}, {name: lookahead}, {name: ho}]
 runs: 30
 seed: 0
-paper: {"26": {reactive: 264, mcts: 245, lookahead: 237, ho: 231}}
+paper: {"26": {makespan: {reactive: 264, mcts: 245, lookahead: 237, ho: 231},
+                improvement: {reactive: 13.4, mcts: 5.7, lookahead: 2.5}}}
+bound_time_limit_s: 600     # the clairvoyant bound of each run (room accounting); per case
 ```
+``paper:`` gives, per case, the makespans the paper prints and, optionally, the
+improvement percentages it prints (which its own makespans need not reproduce);
+the older form, ``{"26": {reactive: 264, ...}}``, gives the makespans alone. A case's
+``bound: false`` turns room accounting off for it.
 Every plugin's options are validated when the file is read; the config hash
 (everything that changes results) guards resumed output directories.
 """
@@ -24,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
 from hindsched.core.config import (
     ExecutorConfig,
@@ -41,6 +47,7 @@ __all__ = [
     "CaseConfig",
     "Experiment",
     "ExperimentConfig",
+    "PaperFigures",
     "load_experiment",
     "resolve_experiment",
 ]
@@ -59,6 +66,16 @@ class CaseConfig(StrictModel):
         ge=1,
         description="distinct generated instances: run i uses the domain's seed + i mod this",
     )
+    bound: bool | None = Field(
+        default=None,
+        description="compute the clairvoyant bound of every run (room accounting); "
+        "default: the experiment's",
+    )
+    bound_time_limit_s: float | None = Field(
+        default=None,
+        gt=0,
+        description="wall-clock limit of one run's bound; default: the experiment's",
+    )
 
     @model_validator(mode="after")
     def _source(self) -> CaseConfig:
@@ -67,6 +84,18 @@ class CaseConfig(StrictModel):
         if self.instances > 1 and (self.domain is None or self.problem is not None):
             raise ValueError(f"case {self.label}: several instances need a domain generator")
         return self
+
+
+class PaperFigures(StrictModel):
+    """What the paper prints for one case."""
+
+    makespan: dict[str, float] = Field(
+        default_factory=dict, description="mean makespan per method, as printed"
+    )
+    improvement: dict[str, float] = Field(
+        default_factory=dict,
+        description="the proposed method's improvement over each baseline in %, as printed",
+    )
 
 
 class ExperimentConfig(StrictModel):
@@ -81,9 +110,37 @@ class ExperimentConfig(StrictModel):
     seed: int = Field(default=0, ge=0)
     scenarios: Literal["random", "predefined"] = "random"
     proposed: str = "ho"
-    paper: dict[str, dict[str, float]] = Field(default_factory=dict)
+    paper: dict[str, PaperFigures] = Field(default_factory=dict)
     executor: ExecutorConfig = Field(default_factory=ExecutorConfig)
     gantt: list[str] = Field(default_factory=lambda: ["reactive", "ho"])
+    bound: bool = Field(
+        default=True,
+        description="compute the clairvoyant bound of every run and the room above reactive",
+    )
+    bound_time_limit_s: float = Field(
+        default=600.0, gt=0, description="wall-clock limit of one run's clairvoyant bound"
+    )
+    bound_deterministic_time: float = Field(
+        default=20.0,
+        gt=0,
+        description="CP-SAT deterministic time per case of a bound (1 worker: reproducible)",
+    )
+    room_baseline: str = Field(
+        default="reactive", description="the method whose room above the bound is measured"
+    )
+
+    @field_validator("paper", mode="before")
+    @classmethod
+    def _paper_forms(cls, value: Any) -> Any:
+        """The older form gives a case's makespans alone: ``{"26": {reactive: 264, ...}}``."""
+        if not isinstance(value, Mapping):
+            return value
+        out = {}
+        for label, figures in value.items():
+            if isinstance(figures, Mapping) and not set(figures) <= {"makespan", "improvement"}:
+                figures = {"makespan": figures}
+            out[label] = figures
+        return out
 
     @model_validator(mode="after")
     def _unique(self) -> ExperimentConfig:
@@ -120,6 +177,13 @@ class Experiment:
     def scenarios_of(self, case: CaseConfig) -> str:
         """Random or predefined scenarios for a case."""
         return case.scenarios or self.config.scenarios
+
+    def bound_of(self, case: CaseConfig) -> float | None:
+        """The time limit of a case's clairvoyant bounds, or None when they are off."""
+        on = self.config.bound if case.bound is None else case.bound
+        if not on:
+            return None
+        return case.bound_time_limit_s or self.config.bound_time_limit_s
 
 
 def load_experiment(
@@ -185,9 +249,16 @@ def resolve_experiment(config: ExperimentConfig, path: Path) -> Experiment:
     return Experiment(path, config, solver, searches, domains, problems, _hash(config, problems))
 
 
+_ROOM_KEYS = ("bound", "bound_time_limit_s", "bound_deterministic_time", "room_baseline")
+
+
 def _hash(config: ExperimentConfig, problems: Mapping[str, Path | None]) -> str:
     """A digest of everything that changes results (not the executor or the report)."""
-    data = config.model_dump(mode="json", exclude={"executor", "description", "paper", "gantt"})
+    # room accounting changes no run: bounds.jsonl keeps its own identity
+    ignored = ("executor", "description", "paper", "gantt", *_ROOM_KEYS)
+    exclude: dict[str, Any] = {key: True for key in ignored}
+    exclude["cases"] = {"__all__": {"bound": True, "bound_time_limit_s": True}}
+    data = config.model_dump(mode="json", exclude=exclude)
     files = {label: p.read_text(encoding="utf-8") for label, p in problems.items() if p}
     text = json.dumps({"config": data, "files": files}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]

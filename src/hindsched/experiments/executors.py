@@ -8,7 +8,7 @@ with a deterministic work limit), so every executor gives the same records.
 from __future__ import annotations
 
 import multiprocessing
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any
 
@@ -20,22 +20,31 @@ __all__ = ["EXECUTORS", "run"]
 EXECUTORS = ("local", "process", "ray")
 
 
+Job = Callable[[Any], dict[str, Any]]
+"""What a worker runs on each spec (a module-level function, so it pickles)."""
+
+
 def run(
-    specs: Sequence[RunSpec], executor: str, workers: int, address: str | None = None
+    specs: Sequence[Any],
+    executor: str,
+    workers: int,
+    address: str | None = None,
+    fn: Job = execute,
 ) -> Iterator[dict[str, Any]]:
-    """Execute ``specs`` and yield their records in the order they finish."""
+    """Execute ``fn`` on every spec (default: simulate a :class:`RunSpec`) and yield the
+    records in the order they finish."""
     if executor == "local" or not specs:
         for spec in specs:
-            yield execute(spec)
+            yield fn(spec)
     elif executor == "process":
-        yield from _processes(specs, workers)
+        yield from _processes(specs, workers, fn)
     elif executor == "ray":
-        yield from _ray(specs, workers, address)
+        yield from _ray(specs, workers, address, fn)
     else:
         raise ConfigError(f"unknown executor '{executor}'; known: {', '.join(EXECUTORS)}")
 
 
-def _processes(specs: Sequence[RunSpec], workers: int) -> Iterator[dict[str, Any]]:
+def _processes(specs: Sequence[RunSpec], workers: int, fn: Job) -> Iterator[dict[str, Any]]:
     context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
     try:
@@ -43,7 +52,7 @@ def _processes(specs: Sequence[RunSpec], workers: int) -> Iterator[dict[str, Any
         queue = list(specs)
         while queue or pending:
             while queue and len(pending) < 2 * workers:  # a short queue: Ctrl-C stops fast
-                pending.add(pool.submit(execute, queue.pop(0)))
+                pending.add(pool.submit(fn, queue.pop(0)))
             finished, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in finished:
                 yield future.result()
@@ -51,7 +60,9 @@ def _processes(specs: Sequence[RunSpec], workers: int) -> Iterator[dict[str, Any
         pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _ray(specs: Sequence[RunSpec], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+def _ray(
+    specs: Sequence[RunSpec], workers: int, address: str | None, fn: Job
+) -> Iterator[dict[str, Any]]:
     try:
         import ray
     except ImportError:
@@ -69,7 +80,7 @@ def _ray(specs: Sequence[RunSpec], workers: int, address: str | None) -> Iterato
         if address is None:
             options["num_cpus"] = workers
         ray.init(**options)
-    remote = ray.remote(num_cpus=1)(execute)
+    remote = ray.remote(num_cpus=1)(fn)
     refs: list[Any] = []
     try:
         queue = list(specs)

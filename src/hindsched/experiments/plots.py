@@ -36,6 +36,7 @@ def makespans_png(path: Path, summary: dict[str, Any], methods: Sequence[str]) -
                 ys.append(s["mean"])
                 es.append(s["stderr"])
         ax.bar(xs, ys, width, yerr=es, capsize=3, label=m, color=PALETTE[j % len(PALETTE)])
+    _draw_bounds(ax, summary, cases)
     ax.set_xticks(range(len(cases)))
     ax.set_xticklabels([f"{c}\n({summary['cases'][c]['tasks']} tasks)" for c in cases])
     ax.set_ylabel("mean makespan")
@@ -45,12 +46,36 @@ def makespans_png(path: Path, summary: dict[str, Any], methods: Sequence[str]) -
         s["mean"] - 2 * s["stderr"]
         for c in summary["cases"].values()
         for s in c["methods"].values()
+    ] + [
+        c["room"]["bound"]["mean"]
+        for c in summary["cases"].values()
+        if c.get("room") and c["room"].get("bound")
     ]
     if lows:
         ax.set_ylim(bottom=max(0.0, 0.85 * min(lows)))
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def _draw_bounds(ax: Any, summary: dict[str, Any], cases: Sequence[str]) -> None:
+    """The mean clairvoyant bound of each case with room accounting, a line across its bars."""
+    labelled = False
+    for i, c in enumerate(cases):
+        room = summary["cases"][c].get("room") or {}
+        if not room.get("bound"):
+            continue
+        ax.hlines(
+            room["bound"]["mean"],
+            i - 0.45,
+            i + 0.45,
+            colors="black",
+            linestyles="--",
+            linewidth=1.2,
+            label=None if labelled else "clairvoyant bound",
+            zorder=3,
+        )
+        labelled = True
 
 
 def pick_gantt_run(rows: Sequence[dict[str, Any]], case: str, a: str, b: str) -> int | None:

@@ -1,8 +1,9 @@
-"""Running an experiment into a directory: results, summaries, figures.
+"""Running an experiment into a directory: results, bounds, summaries, figures.
 
-``runs.jsonl`` grows run by run; an interrupted experiment continues with
-``resume=True`` without repeating finished runs, and its summary then equals
-an uninterrupted one's.
+``runs.jsonl`` grows run by run and ``bounds.jsonl`` bound by bound (room
+accounting, ``hindsched.experiments.room``), both through the same executor; an
+interrupted experiment continues with ``resume=True`` without repeating finished
+runs or bounds, and its summary then equals an uninterrupted one's.
 """
 
 from __future__ import annotations
@@ -14,8 +15,9 @@ from hindsched.experiments import executors
 from hindsched.experiments.config import Experiment
 from hindsched.experiments.plots import gantt_png, makespans_png, pick_gantt_run
 from hindsched.experiments.progress import Progress
+from hindsched.experiments.room import bound_specs, perform
 from hindsched.experiments.specs import expand
-from hindsched.experiments.store import ResultStore
+from hindsched.experiments.store import BoundStore, ResultStore
 from hindsched.experiments.summary import write_summaries
 
 __all__ = ["report", "run_experiment"]
@@ -31,21 +33,40 @@ def run_experiment(
     figures: bool = True,
     flat: bool = False,
 ) -> dict[str, Any]:
-    """Execute every run not yet stored, then write the summaries (and figures)."""
+    """Execute every run and bound not yet stored, then write the summaries (and figures)."""
     specs = expand(exp)
+    wanted = bound_specs(exp, specs)
     store = ResultStore(directory, exp.hash, resume)
+    bounds = BoundStore(directory, resume) if wanted else None
     try:
         done = store.done()
-        todo = [s for s in specs if s.key not in done]
-        progress = Progress(len(specs), len(specs) - len(todo), quiet=quiet)
+        todo: list[Any] = [s for s in specs if s.key not in done]
+        have = set() if bounds is None else bounds.done()
+        todo += [b for b in wanted if b.identity not in have]
+        total = len(specs) + len(wanted)
+        progress = Progress(total, total - len(todo), quiet=quiet)
         name = executor or exp.config.executor.name
         count = workers or exp.config.executor.workers
-        for row in executors.run(todo, name, count, exp.config.executor.address):
-            store.append(row)
-            progress.update(row)
+        for row in executors.run(todo, name, count, exp.config.executor.address, perform):
+            if row.get("kind") == "bound":
+                assert bounds is not None
+                bounds.append(row)
+                progress.update(row, _bound_line(row))
+            else:
+                store.append(row)
+                progress.update(row)
     finally:
         store.close()
-    return report(exp, directory, store.sorted_rows(), figures, flat)
+        if bounds is not None:
+            bounds.close()
+    stored = [] if bounds is None else bounds.wanted({b.identity for b in wanted})
+    return report(exp, directory, store.sorted_rows(), figures, flat, stored)
+
+
+def _bound_line(row: dict[str, Any]) -> str:
+    if row["bound"] is None:
+        return f"{row['case']} bound run {row['run']}: over its time limit"
+    return f"{row['case']} bound run {row['run']}: {row['bound']} ({row['cases']} cases)"
 
 
 def report(
@@ -54,9 +75,10 @@ def report(
     rows: list[dict[str, Any]],
     figures: bool = True,
     flat: bool = False,
+    bounds: list[dict[str, Any]] | None = None,
 ) -> dict[str, Any]:
-    """Summaries and figures from stored records."""
-    summary = write_summaries(directory, rows, exp.config, flat)
+    """Summaries and figures from stored records (``bounds``: the runs' clairvoyant bounds)."""
+    summary = write_summaries(directory, rows, exp.config, flat, bounds or [])
     if figures and rows:
         methods = [s.title for s in exp.config.searches]
         makespans_png(directory / "makespans.png", summary, methods)

@@ -23,7 +23,16 @@ from hindsched.core.simulator import RunResult, simulate
 from hindsched.experiments.config import Experiment
 from hindsched.instances import load_instance
 
-__all__ = ["PluginData", "RunSpec", "execute", "expand", "instance", "key_of", "record"]
+__all__ = [
+    "PluginData",
+    "RunSpec",
+    "build_instance",
+    "execute",
+    "expand",
+    "instance",
+    "key_of",
+    "record",
+]
 
 PluginData = tuple[str, str]
 """A plugin as ``(name, options as canonical JSON)``: hashable and picklable."""
@@ -125,6 +134,11 @@ def _setup(domain: PluginData | None, problem: str | None) -> tuple[Domain, Prob
     )
     prob = load_instance(Path(problem)) if problem is not None else dom.generate()
     return dom, prob
+
+
+def build_instance(domain: PluginData | None, problem: str | None) -> tuple[Domain, Problem]:
+    """The domain and problem of plugin data (built once per process)."""
+    return _setup(domain, problem)
 
 
 def instance(spec: RunSpec) -> tuple[Domain, Problem]:

@@ -15,7 +15,7 @@ from typing import IO, Any
 from hindsched.core.errors import InputError
 from hindsched.experiments.specs import key_of
 
-__all__ = ["ResultStore", "read_runs", "repaired_runs"]
+__all__ = ["BoundStore", "ResultStore", "read_runs", "repaired_runs"]
 
 
 class ResultStore:
@@ -54,6 +54,52 @@ class ResultStore:
     def sorted_rows(self) -> list[dict[str, Any]]:
         """All records in grid order, whatever order they finished in."""
         return sorted(self.rows, key=key_of)
+
+    def close(self) -> None:
+        """Close the file."""
+        self._fh.close()
+
+
+class BoundStore:
+    """Append-only ``bounds.jsonl`` beside the runs: one clairvoyant bound per (case, run).
+
+    A record is reused on resume only when its ``identity`` (instance, scenario, limits)
+    equals a wanted bound's; the others stay in the file but are neither reused nor
+    reported. A half-written last line is cut, as for runs."""
+
+    def __init__(self, directory: Path, resume: bool) -> None:
+        self.path = directory / "bounds.jsonl"
+        self.rows: list[dict[str, Any]] = []
+        if self.path.exists():
+            if not resume:
+                raise InputError(
+                    f"{self.path} exists: pass --resume to continue it, or choose another --output"
+                )
+            self.rows = repaired_runs(self.path)
+            for r in self.rows:
+                if "identity" not in r:
+                    raise InputError(f"{self.path}: not a bounds file (a record has no identity)")
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+            self._fh: IO[str] = self.path.open("a", encoding="utf-8")
+        except OSError as err:
+            raise InputError(f"{directory}: cannot write: {err.strerror or err}") from None
+
+    def done(self) -> set[str]:
+        """Identities of the bounds already stored."""
+        return {r["identity"] for r in self.rows}
+
+    def append(self, row: dict[str, Any]) -> None:
+        """Store one bound, durably."""
+        self._fh.write(json.dumps(row, separators=(",", ":")) + "\n")
+        self._fh.flush()
+        os.fsync(self._fh.fileno())
+        self.rows.append(row)
+
+    def wanted(self, identities: set[str]) -> list[dict[str, Any]]:
+        """The stored bounds of these identities, by (case, run), the last one of each."""
+        out = {r["identity"]: r for r in self.rows if r["identity"] in identities}
+        return sorted(out.values(), key=lambda r: (str(r["case"]), int(r["run"])))
 
     def close(self) -> None:
         """Close the file."""

@@ -3,7 +3,11 @@
 Per case and method: mean makespan, standard error, runs, mean failures; the
 percentage improvement of the proposed method over each baseline,
 ``(baseline - proposed) / baseline`` as in the paper's Tables II-III, with the
-paper's own figures beside ours; and a one-way ANOVA p-value across methods.
+paper's own figures beside ours (the improvements it prints, with a footnote
+where its own makespans give another percentage); a one-way ANOVA p-value across
+methods; and, with room accounting (``hindsched.experiments.room``), the mean
+clairvoyant bound, the failure-free optimum, reactive's room above the bound and
+each method's captured share of it.
 ``summary.*`` hold only quantities that depend on the runs' outcomes, so a
 resumed experiment summarises exactly like an uninterrupted one; wall-clock
 planning times go to ``timing.*``.
@@ -22,6 +26,7 @@ from typing import Any
 
 from hindsched.core.problem_file import write_atomic
 from hindsched.experiments.config import ExperimentConfig
+from hindsched.experiments.room import room_of
 
 __all__ = ["summarize", "write_summaries"]
 
@@ -43,8 +48,12 @@ def anova_p(groups: Sequence[Sequence[float]]) -> float | None:
     return None if math.isnan(p) else p
 
 
-def summarize(rows: Sequence[dict[str, Any]], config: ExperimentConfig) -> dict[str, Any]:
-    """The summary of every case, in config order."""
+def summarize(
+    rows: Sequence[dict[str, Any]],
+    config: ExperimentConfig,
+    bounds: Sequence[dict[str, Any]] = (),
+) -> dict[str, Any]:
+    """The summary of every case, in config order (``bounds``: bounds.jsonl's records)."""
     methods = [s.title for s in config.searches]
     cases: dict[str, Any] = {}
     for case in config.cases:
@@ -71,17 +80,26 @@ def summarize(rows: Sequence[dict[str, Any]], config: ExperimentConfig) -> dict[
                     sum(r["solver_calls"] for r in rs) / max(decisions, 1), 3
                 ),
             }
-        paper = config.paper.get(case.label, {})
+        figures = config.paper.get(case.label)
+        paper = dict(figures.makespan) if figures else {}
+        derived = _improvement({m: {"mean": v} for m, v in paper.items()}, config.proposed, "mean")
+        printed = dict(figures.improvement) if figures else {}
         cases[case.label] = {
             "tasks": mine[0]["tasks"],
             "methods": per,
             "improvement": _improvement(per, config.proposed, "mean"),
             "paper": paper,
-            "paper_improvement": _improvement(
-                {m: {"mean": v} for m, v in paper.items()}, config.proposed, "mean"
-            ),
+            "paper_improvement": {**derived, **printed},
+            "paper_improvement_from_makespans": {
+                m: v for m, v in derived.items() if m in printed and round(v, 1) != printed[m]
+            },
             "anova_p": anova_p(groups),
         }
+        room = room_of(
+            mine, [b for b in bounds if b["case"] == case.label], methods, config.room_baseline
+        )
+        if room is not None:
+            cases[case.label]["room"] = room
     return {"experiment": config.name, "proposed": config.proposed, "cases": cases}
 
 
@@ -123,11 +141,15 @@ def timing(rows: Sequence[dict[str, Any]], config: ExperimentConfig) -> list[dic
 
 
 def write_summaries(
-    directory: Path, rows: Sequence[dict[str, Any]], config: ExperimentConfig, flat: bool = False
+    directory: Path,
+    rows: Sequence[dict[str, Any]],
+    config: ExperimentConfig,
+    flat: bool = False,
+    bounds: Sequence[dict[str, Any]] = (),
 ) -> dict[str, Any]:
     """Write summary.json, summary.csv, summary.md, timing.csv and timing.md; ``flat``
     keys summary.json by method alone (one case, as ``hindsched simulate`` writes it)."""
-    summary = summarize(rows, config)
+    summary = summarize(rows, config, bounds)
     data: Any = summary
     if flat and len(summary["cases"]) == 1:
         (only,) = summary["cases"].values()
@@ -162,11 +184,19 @@ def _csv(summary: dict[str, Any]) -> str:
             "paper_mean",
             "paper_improvement_pct",
             "anova_p",
+            "mean_bound",
+            "room_pct",
+            "captured_share_pct",
+            "gain_over_baseline",
+            "gain_stderr",
         ]
     )
     for label, c in summary["cases"].items():
+        room = c.get("room") or {}
         for m, s in c["methods"].items():
             p = c["anova_p"]
+            cap = room.get("captured", {}).get(m, {})
+            share = cap.get("share")
             writer.writerow(
                 [
                     label,
@@ -180,6 +210,11 @@ def _csv(summary: dict[str, Any]) -> str:
                     c["paper"].get(m, ""),
                     c["paper_improvement"].get(m, ""),
                     "" if p is None else f"{p:.4g}",
+                    room.get("bound", {}).get("mean", ""),
+                    "" if room.get("room") is None else round(100 * room["room"], 2),
+                    "" if share is None else round(100 * share, 2),
+                    cap.get("diff_mean", ""),
+                    cap.get("diff_stderr", ""),
                 ]
             )
     return buf.getvalue()
@@ -215,13 +250,22 @@ def _markdown(summary: dict[str, Any], config: ExperimentConfig) -> str:
             "| case | " + " | ".join(baselines) + " | ANOVA p |",
             "|---|" + "---:|" * (len(baselines) + 1),
         ]
+        notes: list[str] = []
         for label, c in summary["cases"].items():
             cells = []
             for m in baselines:
                 v = c["improvement"].get(m)
                 cell = "-" if v is None else f"{v:.1f}%"
                 if m in c["paper_improvement"]:
-                    cell += f" (paper {c['paper_improvement'][m]:.1f}%)"
+                    cell += f" (paper {c['paper_improvement'][m]:.1f}%"
+                    other = c.get("paper_improvement_from_makespans", {}).get(m)
+                    if other is not None:
+                        notes.append(
+                            f"{label}, {m}: the paper prints {c['paper_improvement'][m]:.1f}%; "
+                            f"its own mean makespans give {other:.1f}%."
+                        )
+                        cell += f"[^{len(notes)}]"
+                    cell += ")"
                 cells.append(cell)
             p = c["anova_p"]
             lines.append(
@@ -231,6 +275,9 @@ def _markdown(summary: dict[str, Any], config: ExperimentConfig) -> str:
                 + ("-" if p is None else f"{p:.3g}")
                 + " |"
             )
+        if notes:
+            lines += [""] + [f"[^{i}]: {n}" for i, n in enumerate(notes, 1)]
+    lines += _room_markdown(summary, methods)
     lines += [
         "",
         "## Runs",
@@ -245,6 +292,55 @@ def _markdown(summary: dict[str, Any], config: ExperimentConfig) -> str:
                 f"{s['solver_calls_per_decision']:.1f} |"
             )
     return "\n".join(lines) + "\n"
+
+
+def _room_markdown(summary: dict[str, Any], methods: Sequence[str]) -> list[str]:
+    """The room above the baseline and each method's captured share (room accounting)."""
+    rooms = {label: c["room"] for label, c in summary["cases"].items() if c.get("room")}
+    if not rooms:
+        return []
+    baseline = next(iter(rooms.values()))["baseline"]
+    others = [m for m in methods if m != baseline]
+    lines = [
+        "",
+        f"## Room above {baseline} (clairvoyant bound)",
+        "",
+        f"The bound is the best makespan of each run's scenario knowing its draws; the room is "
+        f"({baseline} - bound) / {baseline}, the most any policy could gain over {baseline}; "
+        f"a method's share is sum({baseline} - method) / sum({baseline} - bound) over the runs "
+        f"(± the paired standard error of {baseline} - method).",
+        "",
+        "| case | runs | failure-free | mean bound | room | "
+        + " | ".join(f"{m} captures" for m in others)
+        + " |",
+        "|---|---:|---:|---:|---:|" + "---:|" * len(others),
+    ]
+    for label, r in rooms.items():
+        if not r["runs"]:
+            lines.append(f"| {label} | 0 | - | - | - |" + " - |" * len(others))
+        else:
+            cells = []
+            for m in others:
+                cap = r["captured"].get(m)
+                if cap is None:
+                    cells.append("-")
+                    continue
+                share = "-" if cap["share"] is None else f"{100 * cap['share']:.0f}%"
+                cells.append(f"{share} ({cap['diff_mean']:+.1f} ± {cap['diff_stderr']:.1f})")
+            room = "-" if r["room"] is None else f"{100 * r['room']:.1f}%"
+            lines.append(
+                f"| {label} | {r['runs']} | {r['failure_free']:.1f} | "
+                f"{r['bound']['mean']:.1f} ± {r['bound']['stderr']:.1f} | {room} | "
+                + " | ".join(cells)
+                + " |"
+            )
+    late = {label: r["time_limit_runs"] for label, r in rooms.items() if r["time_limit_runs"]}
+    for label, runs in late.items():
+        lines.append(
+            f"\nCase {label}: the bound of run(s) {', '.join(map(str, runs))} exceeded "
+            f"bound_time_limit_s and is left out."
+        )
+    return lines
 
 
 def _timing_markdown(times: Sequence[dict[str, Any]], config: ExperimentConfig) -> str:
