@@ -113,7 +113,8 @@ def _failure_free(
     spec = BoundSpec("", 0, Scenario(0), domain, problem, time_limit_s, work)
     dom, prob = build_instance(domain, problem)
     schedule = _solver(spec).solve(determinize(State.initial(prob), dom))
-    assert schedule.makespan is not None
+    if schedule.makespan is None:
+        raise BoundTimeLimit(f"no failure-free schedule of {prob.name} within {time_limit_s:g} s")
     return schedule.makespan, schedule.status is Status.OPTIMAL
 
 
@@ -121,9 +122,6 @@ def solve_bound(spec: BoundSpec) -> dict[str, Any]:
     """The bound's record (one line of ``bounds.jsonl``)."""
     domain, problem = build_instance(spec.domain, spec.problem)
     began = time.perf_counter()
-    free, free_optimal = _failure_free(
-        spec.domain, spec.problem, spec.time_limit_s, spec.deterministic_time
-    )
     row: dict[str, Any] = {
         "kind": "bound",
         "case": spec.case,
@@ -132,17 +130,21 @@ def solve_bound(spec: BoundSpec) -> dict[str, Any]:
         "scenario": spec.scenario.name,
         "problem": problem.name,
         "identity": spec.identity,
-        "failure_free": free,
-        "failure_free_optimal": free_optimal,
     }
     try:
-        b = clairvoyant_bound(
-            problem, domain, _solver(spec), spec.scenario, budget_s=spec.time_limit_s
+        free, free_optimal = _failure_free(
+            spec.domain, spec.problem, spec.time_limit_s, spec.deterministic_time
         )
+        left = spec.time_limit_s - (time.perf_counter() - began)
+        if left <= 0:
+            raise BoundTimeLimit("the failure-free optimum took the whole time limit")
+        b = clairvoyant_bound(problem, domain, _solver(spec), spec.scenario, budget_s=left)
     except BoundTimeLimit:
         row.update(status=TIME_LIMIT, bound=None, makespan=None, optimal=False)
     else:
         row.update(
+            failure_free=free,
+            failure_free_optimal=free_optimal,
             status=OK,
             bound=b.lower_bound,
             makespan=b.makespan,

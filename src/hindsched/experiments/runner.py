@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from hindsched.core.errors import InputError
 from hindsched.experiments import executors
 from hindsched.experiments.config import Experiment
 from hindsched.experiments.plots import gantt_png, makespans_png, pick_gantt_run
@@ -36,9 +37,17 @@ def run_experiment(
     """Execute every run and bound not yet stored, then write the summaries (and figures)."""
     specs = expand(exp)
     wanted = bound_specs(exp, specs)
+    if not resume:  # refuse before either file is created
+        for existing in ("runs.jsonl", "bounds.jsonl"):
+            if (directory / existing).exists():
+                raise InputError(
+                    f"{directory / existing} exists: pass --resume to continue it, "
+                    f"or choose another --output"
+                )
     store = ResultStore(directory, exp.hash, resume)
-    bounds = BoundStore(directory, resume) if wanted else None
+    bounds = None
     try:
+        bounds = BoundStore(directory / "bounds.jsonl", resume) if wanted else None
         done = store.done()
         todo: list[Any] = [s for s in specs if s.key not in done]
         have = set() if bounds is None else bounds.done()

@@ -64,21 +64,24 @@ class BoundStore:
     """Append-only ``bounds.jsonl`` beside the runs: one clairvoyant bound per (case, run).
 
     A record is reused on resume only when its ``identity`` (instance, scenario, limits)
-    equals a wanted bound's; the others stay in the file but are neither reused nor
-    reported. A half-written last line is cut, as for runs."""
+    equals a wanted bound's; the others (another experiment's, an older format's) stay
+    in the file but are neither reused nor reported. A half-written last line is cut,
+    as for runs."""
 
-    def __init__(self, directory: Path, resume: bool) -> None:
-        self.path = directory / "bounds.jsonl"
+    def __init__(self, path: Path, resume: bool) -> None:
+        self.path = path
         self.rows: list[dict[str, Any]] = []
         if self.path.exists():
             if not resume:
                 raise InputError(
                     f"{self.path} exists: pass --resume to continue it, or choose another --output"
                 )
-            self.rows = repaired_runs(self.path)
-            for r in self.rows:
-                if "identity" not in r:
-                    raise InputError(f"{self.path}: not a bounds file (a record has no identity)")
+            try:
+                stored = repaired_runs(self.path)
+            except OSError as err:
+                raise InputError(f"{path}: cannot read: {err.strerror or err}") from None
+            self.rows = [r for r in stored if isinstance(r, dict) and "identity" in r]
+        directory = path.parent
         try:
             directory.mkdir(parents=True, exist_ok=True)
             self._fh: IO[str] = self.path.open("a", encoding="utf-8")
