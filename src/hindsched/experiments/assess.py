@@ -1,0 +1,182 @@
+"""``hindsched assess``: whether proactive planning can pay on a user's own cell.
+
+On N sampled scenarios of the cell (common random numbers, scenario i has seed
+``seed + i``), reactive replanning (the R-MILP baseline) is executed and the
+clairvoyant bound solved (``hindsched.experiments.clairvoyant``); the **room**,
+``(mean reactive - mean bound) / mean reactive``, is the most any policy — the
+paper's hindsight optimization included — could gain over reactive replanning
+there. Its 95 % interval is the ratio estimator's (delta method over the paired
+differences). The failable ``(task, agent)`` attempts that the clairvoyant
+solutions avoid most often (handing the task to another agent, eq. 14) are where
+prevention would pay.
+
+Runs and bounds go through the experiment executors (worker processes) and are
+pure functions of their specs (CP-SAT on one worker with a deterministic work
+limit), so the same input, N and seed give the same report.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections import Counter
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from hindsched.core.config import PluginSpec, read_yaml
+from hindsched.core.errors import ConfigError, HindschedError, InputError
+from hindsched.experiments import executors
+from hindsched.experiments.config import CaseConfig, ExperimentConfig, resolve_experiment
+from hindsched.experiments.progress import Progress
+from hindsched.experiments.room import OK, bound_specs, perform
+from hindsched.experiments.specs import expand
+
+__all__ = ["DEFAULT_SOLVER", "Assessment", "assess", "assessment_config"]
+
+DEFAULT_SOLVER = {"name": "cpsat", "workers": 1, "time_limit_s": 30, "max_deterministic_time": 1.0}
+"""Reactive's solver when the input names none: reproducible (one worker, a work limit)."""
+
+PROBLEM_SUFFIXES = (".fjs", ".yaml", ".yml", ".json")
+
+
+def assessment_config(
+    path: Path,
+    scenarios: int,
+    seed: int,
+    time_limit_s: float,
+    domain: str | None = None,
+) -> ExperimentConfig:
+    """The one-case experiment of an assessment: ``path`` is a run config (its ``domain``
+    and/or ``problem`` and ``solver``; its searches are not used) or a problem file,
+    run under the domain named ``domain`` (default: the generic one, a failed task is
+    done again)."""
+    raw = None if path.suffix.lower() == ".fjs" else read_yaml(path)
+    if raw is not None and not isinstance(raw, Mapping):
+        raise InputError(f"{path}: neither a run configuration nor a problem file")
+    is_problem = raw is None or "tasks" in raw
+    if is_problem:
+        if path.suffix.lower() not in PROBLEM_SUFFIXES:
+            raise InputError(f"{path}: a problem file is .fjs, .yaml, .yml or .json")
+        case = CaseConfig(
+            label=path.stem,
+            problem=str(path.resolve()),
+            domain=None if domain is None else PluginSpec(name=domain),
+        )
+        solver = PluginSpec.model_validate(DEFAULT_SOLVER)
+    else:
+        if domain is not None:
+            raise InputError(f"{path}: a run configuration names its own domain; drop --domain")
+        if raw.get("domain") is None and raw.get("problem") is None:
+            raise InputError(f"{path}: give a domain or a problem to assess")
+        try:
+            case = CaseConfig(label=path.stem, domain=raw.get("domain"), problem=raw.get("problem"))
+            solver = PluginSpec.model_validate(raw.get("solver") or DEFAULT_SOLVER)
+        except ValueError as err:
+            raise ConfigError(f"{path}: {_first_line(err)}") from None
+    return ExperimentConfig(
+        name=f"assess-{path.stem}",
+        cases=[case],
+        solver=_reproducible(solver),
+        searches=[PluginSpec(name="reactive")],
+        runs=scenarios,
+        seed=seed,
+        bound=True,
+        bound_time_limit_s=time_limit_s,
+    )
+
+
+def _first_line(err: Exception) -> str:
+    return " ".join(str(err).split())
+
+
+def _reproducible(solver: PluginSpec) -> PluginSpec:
+    """CP-SAT on one worker with a work limit unless the input fixes them."""
+    if solver.name != "cpsat":
+        return solver
+    options = {"workers": 1, "max_deterministic_time": 1.0, **solver.options}
+    return PluginSpec.model_validate({"name": "cpsat", **options})
+
+
+@dataclass(frozen=True)
+class Assessment:
+    """What ``assess`` found: the report (the ``--output`` JSON) and how many scenarios'
+    bounds exceeded the time limit (left out of the bound and the room)."""
+
+    report: dict[str, Any]
+    over_time_limit: int = 0
+
+
+def assess(
+    path: str | Path,
+    scenarios: int = 100,
+    seed: int = 0,
+    time_limit_s: float = 300.0,
+    domain: str | None = None,
+    workers: int = 2,
+    quiet: bool = False,
+) -> Assessment:
+    """The assessment of a cell (see the module docstring)."""
+    path = Path(path)
+    config = assessment_config(path, scenarios, seed, time_limit_s, domain)
+    try:
+        exp = resolve_experiment(config, path)
+    except HindschedError as err:
+        raise ConfigError(_first_line(err)) from None
+    runs = expand(exp)
+    bounds = bound_specs(exp, runs)
+    jobs: list[Any] = [*runs, *bounds]
+    progress = Progress(len(jobs), quiet=quiet)
+    reactive: dict[int, float] = {}
+    solved: dict[int, dict[str, Any]] = {}
+    late = 0
+    kind = "local" if workers <= 1 else "process"
+    for row in executors.run(jobs, kind, workers, None, perform):
+        if row.get("kind") == "bound":
+            if row["status"] == OK:
+                solved[row["run"]] = row
+            else:
+                late += 1
+            what = f"scenario {row['run']}: bound {row['bound'] or 'over the time limit'}"
+        else:
+            reactive[row["run"]] = float(row["makespan"])
+            what = f"scenario {row['run']}: reactive {row['makespan']}"
+        progress.update(row, what)
+    if not solved:
+        raise HindschedError(f"{path}: every bound exceeded the time limit of {time_limit_s:g} s")
+    return Assessment(_report(scenarios, reactive, solved), late)
+
+
+def _mean_se(values: list[float]) -> dict[str, float]:
+    mean = statistics.fmean(values)
+    se = statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else 0.0
+    return {"mean": round(mean, 3), "stderr": round(se, 3)}
+
+
+def _report(
+    n: int, reactive: dict[int, float], solved: dict[int, dict[str, Any]]
+) -> dict[str, Any]:
+    """The room as a ratio estimator over the scenarios with a bound, and what to avoid."""
+    runs = sorted(solved)
+    xs = [reactive[r] for r in runs]
+    ds = [reactive[r] - solved[r]["bound"] for r in runs]
+    x_mean = statistics.fmean(xs)
+    room = statistics.fmean(ds) / x_mean
+    # delta method: Var(D/X) ~ Var(d - room x) / (n X^2)
+    resid = [d - room * x for d, x in zip(ds, xs, strict=True)]
+    se = statistics.stdev(resid) / (x_mean * math.sqrt(len(runs))) if len(runs) > 1 else 0.0
+    avoided = Counter((t, a) for r in runs for t, a in solved[r]["avoided"])
+    avoid = [
+        {"task": t, "agent": a, "share": round(c / len(runs), 4)}
+        for (t, a), c in sorted(avoided.items(), key=lambda kv: (-kv[1], kv[0]))
+    ]
+    return {
+        "scenarios": n,
+        "reactive": _mean_se(list(reactive.values())),
+        "bound": _mean_se([float(solved[r]["bound"]) for r in runs]),
+        "failure_free": solved[runs[0]]["failure_free"],
+        "room": round(room, 4),
+        "room_ci95": [round(room - 1.96 * se, 4), round(room + 1.96 * se, 4)],
+        "avoid": avoid,
+    }

@@ -1,0 +1,117 @@
+"""``hindsched assess``: the room above reactive replanning on a user's own cell."""
+
+from __future__ import annotations
+
+import json
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from hindsched.core.domain import Domain, Scenario
+from hindsched.core.problem_file import write_problem
+from hindsched.core.simulator import check_execution, simulate
+from hindsched.domains.incapacitated import IncapacitatedDomain
+from hindsched.experiments.assess import DEFAULT_SOLVER, assess
+from hindsched.experiments.clairvoyant import clairvoyant_bound
+from hindsched.instances import load_instance
+from hindsched.searches.reactive import Reactive
+from hindsched.solvers.cpsat import CpSatSolver
+
+ROOT = Path(__file__).resolve().parents[2]
+CELL = ROOT / "examples" / "cell.yaml"
+KEYS = ["scenarios", "reactive", "bound", "failure_free", "room", "room_ci95", "avoid"]
+
+
+def run(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "hindsched", "assess", *map(str, args)],
+        capture_output=True,
+        text=True,
+    )
+
+
+@pytest.fixture(scope="module")
+def cell_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("assess") / "cell.json"
+    proc = run(CELL, "--scenarios", 6, "--seed", 4, "--output", out)
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(out.read_text()), proc
+
+
+def test_the_report_is_the_documented_json(cell_report):
+    r, proc = cell_report
+    assert list(r) == KEYS and r["scenarios"] == 6
+    assert set(r["reactive"]) == set(r["bound"]) == {"mean", "stderr"}
+    assert r["failure_free"] <= r["bound"]["mean"] <= r["reactive"]["mean"]
+    room = (r["reactive"]["mean"] - r["bound"]["mean"]) / r["reactive"]["mean"]
+    assert r["room"] == pytest.approx(room, abs=1e-3)
+    lo, hi = r["room_ci95"]
+    assert lo <= r["room"] <= hi
+    for a in r["avoid"]:
+        assert set(a) == {"task", "agent", "share"} and 0 < a["share"] <= 1
+    assert "room above reactive" in proc.stdout and "6/12" not in proc.stdout
+    assert "12/12" in proc.stderr  # progress: 6 runs and 6 bounds, on stderr
+
+
+def test_the_figures_agree_with_simulating_and_bounding_each_scenario(cell_report):
+    """The independent route: reactive simulated and the bound solved scenario by scenario."""
+    r, _ = cell_report
+    problem, domain = load_instance(CELL), Domain()
+    solver = CpSatSolver({k: v for k, v in DEFAULT_SOLVER.items() if k != "name"})
+    exact = CpSatSolver({"workers": 1, "max_deterministic_time": 20.0, "time_limit_s": 300})
+    made, bounds = [], []
+    for seed in range(4, 10):
+        result = simulate(problem, domain, Reactive(), solver, Scenario(seed, name=f"seed-{seed}"))
+        assert check_execution(result) == []
+        made.append(result.makespan)
+        bounds.append(clairvoyant_bound(problem, domain, exact, Scenario(seed)).lower_bound)
+    assert r["reactive"]["mean"] == pytest.approx(statistics.fmean(made), abs=1e-3)
+    assert r["bound"]["mean"] == pytest.approx(statistics.fmean(bounds), abs=1e-3)
+
+
+def test_the_same_input_and_seed_give_the_same_report_on_any_number_of_workers(cell_report):
+    r, _ = cell_report
+    again = assess(CELL, scenarios=6, seed=4, workers=1, quiet=True)
+    assert again.report == r and again.over_time_limit == 0
+
+
+def test_a_run_config_and_a_problem_file_with_its_domain(tmp_path):
+    domain = IncapacitatedDomain({"seed": 11, "tasks": 12, "failure_range": (0.3, 0.5)})
+    problem_path = tmp_path / "inc12.yaml"
+    write_problem(domain.generate(), problem_path)
+    by_file = assess(problem_path, scenarios=3, domain="incapacitated", quiet=True).report
+    config = tmp_path / "run.yaml"
+    config.write_text(
+        f"problem: {problem_path.name}\n"
+        "domain: {name: incapacitated}\n"
+        f"solver: {json.dumps(DEFAULT_SOLVER)}\n"
+        "searches: [{name: ho}]\n"
+    )
+    by_config = assess(config, scenarios=3, quiet=True).report
+    assert by_config == by_file
+    assert by_file["bound"]["mean"] > by_file["failure_free"]  # failures with p 0.3-0.5 cost
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["missing.yaml"], "no such file"),
+        (["LIST"], "neither a run configuration nor a problem file"),
+        (["RUN", "--domain", "incapacitated"], "drop --domain"),
+        ([CELL, "--domain", "nosuch"], "nosuch"),
+        ([CELL, "--scenarios", "0"], "must be >= 1"),
+        ([CELL, "--time-limit", "-1"], "must be > 0"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, args, message):
+    (tmp_path / "LIST").write_text("- a\n- b\n")
+    (tmp_path / "RUN").write_text(f"problem: {CELL}\nsearches: [{{name: reactive}}]\n")
+    out = tmp_path / "out.json"
+    args = [tmp_path / a if a in ("LIST", "RUN", "missing.yaml") else a for a in args]
+    proc = run(*args, "--output", out)
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and message in proc.stderr
+    assert not out.exists()
