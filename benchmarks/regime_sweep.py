@@ -4,14 +4,15 @@ Issue 10.3: the `paper` regime of the incapacitated domain is calibrated on one
 observable only, the room ``(reactive - bound) / reactive`` (mean reactive makespan
 against the mean clairvoyant bound of the same scenarios), which no proactive
 policy controls: reactive replanning and the bound of each scenario
-(``hindsched.experiments.clairvoyant``, as ``benchmarks/clairvoyant.py`` computes it)
+(``hindsched.experiments.room``, as experiments' room accounting computes it)
 are all it runs. A sweep file lists settings (domain option overrides) and sizes:
 
 ```yaml
 domain: {name: incapacitated, seed: 200}    # shared options; seeds 200.. are not Table II's
 instances: 5
 runs: 30
-time_limit_s: 60                             # per clairvoyant case
+time_limit_s: 600                            # per scenario's bound (wall clock)
+deterministic_time: 20                       # CP-SAT work per bound case
 settings:
   - {label: mild}
   - {label: reset-30-50, recovery_range: [30, 50]}
@@ -43,11 +44,9 @@ from typing import Any
 from hindsched.core.config import read_yaml
 from hindsched.core.errors import HindschedError, InputError
 from hindsched.experiments.config import ExperimentConfig, resolve_experiment
+from hindsched.experiments.room import BoundSpec, solve_bound
 from hindsched.experiments.specs import RunSpec, execute, expand
 from hindsched.experiments.store import repaired_runs
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from clairvoyant import bound_of  # a sibling benchmark script
 
 SOLVER = {"name": "cpsat", "workers": 1, "time_limit_s": 60, "max_deterministic_time": 1.0}
 """The low-level solver of reactive replanning, as in every paper config."""
@@ -80,11 +79,16 @@ def specs_of(sweep: dict[str, Any], path: Path) -> list[tuple[str, int, RunSpec]
     return out
 
 
-def measure(item: tuple[str, int, RunSpec], time_limit_s: float) -> dict[str, Any]:
-    """Reactive's makespan and the clairvoyant bound of one scenario."""
+def measure(item: tuple[str, int, RunSpec], time_limit_s: float, work: float) -> dict[str, Any]:
+    """Reactive's makespan and the clairvoyant bound of one scenario (as room accounting
+    in experiments solves it: CP-SAT, one worker, ``work`` deterministic seconds per case)."""
     label, size, spec = item
     run = execute(spec)
-    bound = bound_of(spec, time_limit_s)
+    bound = solve_bound(
+        BoundSpec(spec.case, spec.run, spec.scenario, spec.domain, spec.problem, time_limit_s, work)
+    )
+    if bound["status"] != "ok":
+        raise HindschedError(f"{label} a{size} run {spec.run}: bound past {time_limit_s:g} s")
     return {
         "setting": label,
         "assemblies": size,
@@ -96,6 +100,7 @@ def measure(item: tuple[str, int, RunSpec], time_limit_s: float) -> dict[str, An
         "bound": bound["bound"],
         "optimal": bound["optimal"],
         "bound_cases": bound["cases"],
+        "failure_free": bound["failure_free"],
         "bound_time_s": bound["time_s"],
     }
 
@@ -154,7 +159,11 @@ def main() -> None:
     todo = [i for i in items if _key(i[0], i[1], i[2].run) not in have]
     args.output.parent.mkdir(parents=True, exist_ok=True)
     pool = multiprocessing.Pool(args.workers, initializer=_ignore_sigint)
-    solve = functools.partial(measure, time_limit_s=float(sweep.get("time_limit_s", 60)))
+    solve = functools.partial(
+        measure,
+        time_limit_s=float(sweep.get("time_limit_s", 600)),
+        work=float(sweep.get("deterministic_time", 20)),
+    )
     try:
         with args.output.open("a") as out:
             for n, rec in enumerate(pool.imap_unordered(solve, todo), 1):

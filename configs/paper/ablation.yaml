@@ -6,8 +6,8 @@ description: >
   (its 11 predefined scenarios), incapacitated in the paper regime. The paper
   prints, against full HO, makespans 5.6 % worse with mitigation only and 1.9 %
   worse with prevention only on incapacitated-26, and 1.8 % and 6.8 % worse on
-  failure-testing-30; it prints no makespans for the variants, so only HO's
-  (Tables II and III) are under `paper:`. Both cases use the incapacitated
+  failure-testing-30; it prints no makespans for the variants, so `paper:` has
+  HO's (Tables II and III) and those printed percentages. Both cases use the incapacitated
   budgets (20 and 40 calls).
 solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
 cases:
@@ -24,6 +24,8 @@ runs: 30
 proposed: ho
 gantt: [recovery+mitigation, ho]
 paper:
-  incapacitated-26: {ho: 231}
-  failure-testing-30: {ho: 339}
+  incapacitated-26: {makespan: {ho: 231},
+                     improvement: {recovery+mitigation: 5.6, recovery+prevention: 1.9}}
+  failure-testing-30: {makespan: {ho: 339},
+                       improvement: {recovery+mitigation: 1.8, recovery+prevention: 6.8}}
 executor: {name: process, workers: 2}

@@ -16,5 +16,6 @@ searches:
 runs: 20
 seed: 0
 paper:
-  "26": {reactive: 264, mcts: 245, lookahead: 237, ho: 231}
+  "26": {makespan: {reactive: 264, mcts: 245, lookahead: 237, ho: 231},
+         improvement: {reactive: 13.4, mcts: 5.7, lookahead: 2.5}}
 executor: {name: process, workers: 2}

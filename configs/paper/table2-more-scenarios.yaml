@@ -20,5 +20,6 @@ seed: 0
 proposed: ho
 gantt: [reactive, ho]
 paper:
-  "26": {reactive: 264, lookahead: 237, ho-alg2-relucb: 231, ho: 231}
+  "26": {makespan: {reactive: 264, lookahead: 237, ho-alg2-relucb: 231, ho: 231},
+         improvement: {reactive: 13.4, lookahead: 2.5}}
 executor: {name: process, workers: 2}

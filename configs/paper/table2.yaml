@@ -25,6 +25,8 @@ seed: 0
 proposed: ho
 gantt: [reactive, ho]
 paper:
-  "26": {reactive: 264, mcts: 245, lookahead: 237, ho-alg2-relucb: 231, ho: 231}
-  "52": {reactive: 350, mcts: 343, lookahead: 332, ho-alg2-relucb: 314, ho: 314}
+  "26": {makespan: {reactive: 264, mcts: 245, lookahead: 237, ho-alg2-relucb: 231, ho: 231},
+         improvement: {reactive: 13.4, mcts: 5.7, lookahead: 2.5}}
+  "52": {makespan: {reactive: 350, mcts: 343, lookahead: 332, ho-alg2-relucb: 314, ho: 314},
+         improvement: {reactive: 10.2, mcts: 8.4, lookahead: 5.4}}
 executor: {name: process, workers: 2}

@@ -21,7 +21,10 @@ scenarios: predefined
 proposed: ho
 gantt: [reactive, ho]
 paper:
-  "30": {reactive: 368, mcts: 352, lookahead: 341, ho-alg2-relucb: 339, ho: 339}
-  "50": {reactive: 461, mcts: 446, lookahead: 427, ho-alg2-relucb: 394, ho: 394}
-  "100": {reactive: 726, mcts: 710, lookahead: 670, ho-alg2-relucb: 648, ho: 648}
+  "30": {makespan: {reactive: 368, mcts: 352, lookahead: 341, ho-alg2-relucb: 339, ho: 339},
+         improvement: {reactive: 7.9, mcts: 3.7, lookahead: 0.6}}
+  "50": {makespan: {reactive: 461, mcts: 446, lookahead: 427, ho-alg2-relucb: 394, ho: 394},
+         improvement: {reactive: 14.5, mcts: 11.7, lookahead: 4.5}}
+  "100": {makespan: {reactive: 726, mcts: 710, lookahead: 670, ho-alg2-relucb: 648, ho: 648},
+          improvement: {reactive: 12.0, mcts: 8.4, lookahead: 5.2}}
 executor: {name: process, workers: 2}
