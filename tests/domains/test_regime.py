@@ -91,7 +91,7 @@ def test_paper_regime_runs_are_valid_executions_with_long_resets():
         result = simulate(problem, d, Reactive(), DispatchSolver(), Scenario(seed))
         assert check_run(result, d) == []
         recovers = [e for e in result.schedule if e.task.endswith("/recover")]
-        assert all(e.end - e.start >= human_duration(30, 1.5) for e in recovers)
+        assert all(e.end - e.start >= human_duration(35, 1.5) for e in recovers)
         failures += len(result.failures)
     assert failures > 0, "failure probability 0.5 on four tasks makes some fail"
 

@@ -73,7 +73,7 @@ _CACHE_SIZE = 4096
 
 REGIMES: dict[str, dict[str, Any]] = {
     "mild": {},
-    "paper": {"recovery_range": (30, 50)},
+    "paper": {"recovery_range": (35, 55)},
 }
 """Option presets (issue 10.3): ``mild`` is the defaults; ``paper`` is calibrated on the room
 reactive replanning leaves above the clairvoyant bound (see the module docstring)."""
