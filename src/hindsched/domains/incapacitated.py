@@ -22,7 +22,34 @@ Choices where the paper is vague (each an option):
   it is stored in the task's ``attrs["recovery"]`` so F is a function of the problem;
 - a redo has the failed task's agents, durations and failure odds
   (``redo_can_fail: false`` makes redos safe);
-- the recovery can be done by any human except the failed agent.
+- the recovery can be done by any human except the failed agent;
+- ``failable_at: bottleneck`` draws the failable tasks among merges, tests and tasks
+  of sequential groups (topped up from the other robot tasks if there are fewer),
+  where Fig. 7's caption places the cost of a failure: "reactively addressing the
+  contingency creates a bottleneck as other agents can not perform tasks due to
+  sequential dependencies"; the default ``any`` draws them among all robot tasks.
+
+Regimes (``regime``, issue 10.3). ``mild`` is the defaults above exactly. ``paper``
+is calibrated on one observable that no policy controls — the room reactive
+replanning leaves above the clairvoyant bound, ``(reactive - bound) / reactive``,
+which must reach what the paper's margins over its reactive baseline need (12.5 %
+at 26 tasks, 10.2 % at 52) — and on nothing else (never on how a search does):
+``benchmarks/regime_sweep.py`` on seeds 200-204, 150 scenarios per setting
+(``docs/data/regime-sweep/``). It changes one option: ``recovery_range: [35, 55]``,
+a reset of 53-83 time units for the human. The paper bounds only the durations of
+the template's atomic tasks ("we randomly generate task durations ranging from 10
+to 25 time units"); a reset is a contingency task, which it describes as "a large
+delay due to the robot having to recover and try the task again" and as leaving
+"bottlenecks where no tasks are completed during the recovery period" (Fig. 7).
+With resets as long as a task (the ``mild`` default) handing a failable task of
+robot duration d to the human pays only when p > 0.5d / (0.5d + R) ~ 0.25, above
+the paper's 0.10-0.20, so prevention would never pay — against the paper's
+ablation, where prevention is the dominant mechanism; with the ``paper`` resets it
+pays from p ~ 0.11 (d = 17.5, R = 68), inside the paper's range. Everything the paper states
+stays as printed: 4 robots and 1 human, 4 human-only and 4 failable tasks per
+assembly, failure probabilities 0.10-0.20, human durations 1.5x. The other levers
+the sweep tried (constraint level, shared fraction, failure timing, bottleneck
+placement) moved the room by under two points. Explicit options override the preset.
 
 Mitigation knowing a failure in hindsight (``anticipate``) adds the recovery
 and the redo, and a release triple ``(robot, t/recover, t)``: the robot is down
