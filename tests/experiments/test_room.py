@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -196,3 +200,36 @@ def test_the_paper_s_printed_improvements_are_shown_with_a_footnote(tmp_path):
     assert cell["paper_improvement_from_makespans"] == {"reactive": 10.0}
     md = (out / "summary.md").read_text()
     assert "(paper 13.4%[^1])" in md and "its own mean makespans give 10.0%" in md
+
+
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL])
+def test_killing_the_command_while_bounding_then_resuming_loses_nothing(tmp_path, how):
+    path = tmp_path / "many.yaml"
+    path.write_text(
+        "name: many\n"
+        "solver: {name: cpsat, time_limit_s: 10, workers: 1, max_deterministic_time: 0.5}\n"
+        f"cases: [{{label: cell, problem: {EXAMPLES / 'cell.yaml'}}}]\n"
+        "searches: [{name: reactive}]\n"
+        "runs: 30\n"
+        "executor: {name: local}\n"
+    )
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "hindsched", "experiment", str(path), "--output", str(out),
+           "--no-figures"]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 180
+    bounds = out / "bounds.jsonl"
+    while time.monotonic() < deadline and proc.poll() is None:
+        if bounds.exists() and len(bounds.read_text().splitlines()) >= 3:
+            break
+        time.sleep(0.01)
+    proc.send_signal(how)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == (130 if how == signal.SIGINT else -signal.SIGKILL), err
+    kept = len(lines(bounds))
+    assert 3 <= kept < 30 and len(lines(out / "runs.jsonl")) == 30
+    done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    stored = lines(bounds)
+    assert len(stored) == 30 and len({b["run"] for b in stored}) == 30
+    assert json.loads((out / "summary.json").read_text())["cases"]["cell"]["room"]["runs"] == 30
