@@ -141,6 +141,8 @@ def clairvoyant_bound(
         determinized = determinize(root, domain, failing, avoided)
         if determinized.infeasibility() is not None:
             continue  # an avoided attempt was the task's only way
+        if best is not None and determinized.lower_bound() >= best[0]:
+            continue  # cannot beat the best case: its own bound is no lower than ``lower``
         limit = time_limit_s
         if deadline is not None:
             left = deadline - time.perf_counter()
