@@ -93,13 +93,9 @@ def bound_specs(exp: Experiment, specs: Sequence[RunSpec] | None = None) -> list
     return list(out.values())
 
 
-def _solver(spec: BoundSpec) -> Solver:
+def _solver(time_limit_s: float, work: float) -> Solver:
     """CP-SAT, one worker, a deterministic work limit per case: reproducible bounds."""
-    options = {
-        "workers": 1,
-        "time_limit_s": spec.time_limit_s,
-        "max_deterministic_time": spec.deterministic_time,
-    }
+    options = {"workers": 1, "time_limit_s": time_limit_s, "max_deterministic_time": work}
     solver: Solver = get_plugin("solver", "cpsat")(options)
     return solver
 
@@ -110,9 +106,8 @@ def _failure_free(
 ) -> tuple[int, bool]:
     """The optimum of the instance if nothing failed (its most likely determinization with
     every failure probability below one half), and whether it is proven."""
-    spec = BoundSpec("", 0, Scenario(0), domain, problem, time_limit_s, work)
     dom, prob = build_instance(domain, problem)
-    schedule = _solver(spec).solve(determinize(State.initial(prob), dom))
+    schedule = _solver(time_limit_s, work).solve(determinize(State.initial(prob), dom))
     if schedule.makespan is None:
         raise BoundTimeLimit(f"no failure-free schedule of {prob.name} within {time_limit_s:g} s")
     return schedule.makespan, schedule.status is Status.OPTIMAL
@@ -138,7 +133,8 @@ def solve_bound(spec: BoundSpec) -> dict[str, Any]:
         left = spec.time_limit_s - (time.perf_counter() - began)
         if left <= 0:
             raise BoundTimeLimit("the failure-free optimum took the whole time limit")
-        b = clairvoyant_bound(problem, domain, _solver(spec), spec.scenario, budget_s=left)
+        solver = _solver(spec.time_limit_s, spec.deterministic_time)
+        b = clairvoyant_bound(problem, domain, solver, spec.scenario, budget_s=left)
     except BoundTimeLimit:
         row.update(status=TIME_LIMIT, bound=None, makespan=None, optimal=False)
     else:
