@@ -1,0 +1,1 @@
+domain: {name: incapacitated, assemblies: 1, seed: 100}
