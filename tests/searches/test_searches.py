@@ -24,6 +24,11 @@ SEARCH_OPTIONS = {
     "mcts": {"iterations": 60},
     "lookahead": {},
     "reactive": {},
+    "expectation": {"scenarios": 6},
+    "consensus": {"scenarios": 6},
+    "regret": {"scenarios": 6},
+    "prevent-all": {},
+    "static-hedge": {"training_scenarios": 4},
 }
 
 

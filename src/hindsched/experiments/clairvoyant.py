@@ -23,6 +23,8 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from hindsched.core.clairvoyance import Case
+from hindsched.core.clairvoyance import clairvoyant_cases as cases_from
 from hindsched.core.domain import Attempt, Domain, Scenario
 from hindsched.core.errors import HindschedError
 from hindsched.core.model import Problem
@@ -32,9 +34,6 @@ from hindsched.core.solver import Solver
 from hindsched.core.state import State
 
 __all__ = ["ClairvoyantBound", "clairvoyant_bound", "clairvoyant_cases"]
-
-Case = tuple[frozenset[Attempt], frozenset[Attempt]]
-"""A way to meet a scenario: the candidate attempts made (they fail), those avoided."""
 
 
 @dataclass(frozen=True)
@@ -59,39 +58,7 @@ class ClairvoyantBound:
 def clairvoyant_cases(problem: Problem, domain: Domain, scenario: Scenario) -> Iterator[Case]:
     """Every way of making or avoiding the attempts ``scenario`` fails, from the initial
     state of ``problem`` (redos of failed attempts included)."""
-    root = State.initial(problem)
-    stack: list[Case] = [(frozenset(), frozenset())]
-    while stack:
-        failing, avoided = stack.pop()
-        pending = _first_candidate(root, domain, scenario, failing, avoided)
-        if pending is None:
-            yield failing, avoided
-            continue
-        stack.append((failing, avoided | {pending}))
-        stack.append((failing | {pending}, avoided))
-
-
-def _first_candidate(
-    root: State,
-    domain: Domain,
-    scenario: Scenario,
-    failing: frozenset[Attempt],
-    avoided: frozenset[Attempt],
-) -> Attempt | None:
-    """The first attempt, in problem order, that the scenario fails and the case has not
-    decided; tasks pinned to a failing attempt are decided."""
-    state = root.with_problem(domain.anticipate(root, failing)) if failing else root
-    pinned = {task for task, _ in failing}
-    for task in state.problem.tasks:
-        if task.id in pinned:
-            continue
-        for agent in task.durations:
-            attempt = (task.id, agent)
-            if attempt in avoided:
-                continue
-            if not domain.realize(state, task.id, agent, scenario).nominal:
-                return attempt
-    return None
+    return cases_from(State.initial(problem), domain, scenario)
 
 
 def clairvoyant_bound(

@@ -10,7 +10,7 @@ from hindsched.core.hookspecs import hookimpl
 
 @hookimpl
 def register_searches(register: Callable[[type[Any]], None]) -> None:
-    """reactive, ho, lookahead and mcts."""
+    """reactive, ho, lookahead, mcts, expectation, consensus, regret, prevent-all, static-hedge."""
     from hindsched.searches.ho import HindsightOptimization
     from hindsched.searches.lookahead import Lookahead
     from hindsched.searches.mcts import MCTS
@@ -20,3 +20,13 @@ def register_searches(register: Callable[[type[Any]], None]) -> None:
     register(HindsightOptimization)
     register(Lookahead)
     register(MCTS)
+
+    # online stochastic optimization and the hedges (issue 11.2, 11.4)
+    from hindsched.searches.hedge import PreventAll, StaticHedge
+    from hindsched.searches.osco import Consensus, Expectation, Regret
+
+    register(Expectation)
+    register(Consensus)
+    register(Regret)
+    register(PreventAll)
+    register(StaticHedge)
