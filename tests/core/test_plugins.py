@@ -35,6 +35,8 @@ def test_builtins_are_registered_through_the_hooks():
     assert {"cpsat", "dispatch"} <= set(reg["solver"])
     assert reg["solver"]["cpsat"].source == "built-in"
     assert reg["solver"]["cpsat"].plugin == "hindsched.plugins.builtin_solvers"
+    for name in ("expectation", "consensus", "regret", "prevent-all", "static-hedge"):
+        assert reg["search"][name].plugin == "hindsched.plugins.builtin_searches"
 
 
 def test_a_plugin_registered_at_run_time_is_found_and_removed():
