@@ -140,7 +140,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         search = setup.search(label)
         try:
             out["searches"][label] = runs.decision_json(
-                search.decide(state, setup.domain, setup.solver)
+                search.decide(state, setup.domain, setup.solver_for(label))
             )
         finally:
             close = getattr(search, "close", None)

@@ -6,7 +6,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,19 +24,24 @@ __all__ = ["Setup", "decision_json", "initial_state", "prepare"]
 
 @dataclass
 class Setup:
-    """What a run configuration resolves to: the problem, the domain, the solver and the
-    searches (by their labels)."""
+    """What a run configuration resolves to: the problem, the domain, the solver, the
+    searches (by their labels) and the searches' own solvers."""
 
     config: LoadedRun
     problem: Problem
     domain: Domain
     solver: Solver
     searches: dict[str, ResolvedPlugin]
+    solvers: dict[str, Solver] = field(default_factory=dict)
 
     def search(self, label: str) -> Search:
         """A fresh instance of one configured search."""
         created: Search = self.searches[label].create()
         return created
+
+    def solver_for(self, label: str) -> Solver:
+        """The solver one search uses: its own (``solver:`` in its entry) or the config's."""
+        return self.solvers.get(label, self.solver)
 
 
 def prepare(path: str | Path) -> Setup:
@@ -52,7 +57,12 @@ def prepare(path: str | Path) -> Setup:
     loaded.solver.cls.ensure_available()
     solver: Solver = loaded.solver.create()
     searches = {s.label or s.name: s for s in loaded.searches}
-    return Setup(loaded, problem, domain, solver, searches)
+    solvers: dict[str, Solver] = {}
+    for label, s in searches.items():
+        if s.solver is not None:
+            s.solver.cls.ensure_available()
+            solvers[label] = s.solver.create()
+    return Setup(loaded, problem, domain, solver, searches, solvers)
 
 
 def decision_json(decision: Decision) -> dict[str, Any]:

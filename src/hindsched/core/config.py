@@ -13,13 +13,14 @@ naming the file and the key; nothing runs.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_serializer
 
 from hindsched.core.errors import ConfigError, HindschedError, InputError
 from hindsched.core.options import PluginOptions, coerce_options, format_validation_error
@@ -30,11 +31,13 @@ __all__ = [
     "PluginSpec",
     "ResolvedPlugin",
     "RunConfig",
+    "SearchSpec",
     "SimulationConfig",
     "StrictModel",
     "load_run_config",
     "read_yaml",
     "resolve_plugin",
+    "resolve_search",
 ]
 
 
@@ -60,6 +63,21 @@ class PluginSpec(BaseModel):
     def title(self) -> str:
         """How results name this plugin: its label, or its name."""
         return self.label or self.name
+
+
+class SearchSpec(PluginSpec):
+    """A search entry: its plugin and options, and optionally its own low-level solver
+    (``solver: {name: highs, time_limit_s: 10}``; default: the config's solver)."""
+
+    solver: PluginSpec | None = None
+
+    @model_serializer(mode="wrap")
+    def _without_default_solver(self, handler: Any) -> dict[str, Any]:
+        # an entry without a solver dumps as before, so config hashes of results stay valid
+        data: dict[str, Any] = handler(self)
+        if data.get("solver") is None:
+            data.pop("solver", None)
+        return data
 
 
 class SimulationConfig(StrictModel):
@@ -88,7 +106,7 @@ class RunConfig(StrictModel):
     domain: PluginSpec | None = None
     problem: str | None = None
     solver: PluginSpec = PluginSpec(name="cpsat")
-    searches: list[PluginSpec] = Field(default_factory=list)
+    searches: list[SearchSpec] = Field(default_factory=list)
     simulation: SimulationConfig = Field(default_factory=SimulationConfig)
     executor: ExecutorConfig = Field(default_factory=ExecutorConfig)
 
@@ -102,6 +120,8 @@ class ResolvedPlugin:
     cls: type[Any]
     options: PluginOptions
     label: str = ""
+    solver: ResolvedPlugin | None = None
+    """A search's own solver (None: the config's)."""
 
     def create(self) -> Any:
         """An instance of the plugin with these options."""
@@ -140,6 +160,15 @@ def resolve_plugin(kind: str, spec: PluginSpec, where: str) -> ResolvedPlugin:
     return ResolvedPlugin(kind, spec.name, cls, options, spec.title)
 
 
+def resolve_search(spec: SearchSpec, where: str) -> ResolvedPlugin:
+    """Resolve a search entry and, if it names one, its own solver (``where.solver``)."""
+    search = resolve_plugin("search", spec, where)
+    if spec.solver is None:
+        return search
+    solver = resolve_plugin("solver", spec.solver, f"{where}.solver")
+    return dataclasses.replace(search, solver=solver)
+
+
 @dataclass(frozen=True)
 class LoadedRun:
     """A validated run configuration with its plugins resolved."""
@@ -167,9 +196,7 @@ def load_run_config(path: str | Path, data: Mapping[str, Any] | None = None) -> 
             None if config.domain is None else resolve_plugin("domain", config.domain, "domain")
         )
         solver = resolve_plugin("solver", config.solver, "solver")
-        searches = tuple(
-            resolve_plugin("search", s, f"searches[{i}]") for i, s in enumerate(config.searches)
-        )
+        searches = tuple(resolve_search(s, f"searches[{i}]") for i, s in enumerate(config.searches))
     except ConfigError as err:
         raise ConfigError(f"{path}: {err}") from None
     labels = [s.title for s in config.searches]

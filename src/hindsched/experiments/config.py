@@ -30,9 +30,11 @@ from hindsched.core.config import (
     ExecutorConfig,
     PluginSpec,
     ResolvedPlugin,
+    SearchSpec,
     StrictModel,
     read_yaml,
     resolve_plugin,
+    resolve_search,
 )
 from hindsched.core.errors import ConfigError, HindschedError
 from hindsched.core.options import format_validation_error
@@ -76,7 +78,7 @@ class ExperimentConfig(StrictModel):
     description: str = ""
     cases: list[CaseConfig] = Field(min_length=1)
     solver: PluginSpec = PluginSpec(name="cpsat")
-    searches: list[PluginSpec] = Field(min_length=1)
+    searches: list[SearchSpec] = Field(min_length=1)
     runs: int = Field(default=30, ge=1)
     seed: int = Field(default=0, ge=0)
     scenarios: Literal["random", "predefined"] = "random"
@@ -164,9 +166,7 @@ def resolve_experiment(config: ExperimentConfig, path: Path) -> Experiment:
     """Resolve a validated configuration's plugins (files relative to ``path``'s folder)."""
     try:
         solver = resolve_plugin("solver", config.solver, "solver")
-        searches = tuple(
-            resolve_plugin("search", s, f"searches[{i}]") for i, s in enumerate(config.searches)
-        )
+        searches = tuple(resolve_search(s, f"searches[{i}]") for i, s in enumerate(config.searches))
         domains = {
             c.label: None
             if c.domain is None

@@ -71,6 +71,7 @@ def expand(exp: Experiment) -> list[RunSpec]:
         scenarios = _scenarios(exp, case.label, domain, problem)
         for s in exp.searches:
             search = _data(s.name, s.options)
+            own = solver if s.solver is None else _data(s.solver.name, s.solver.options)
             for i, scenario in enumerate(scenarios):
                 instance = _reseeded(domain, i % case.instances)
                 specs.append(
@@ -83,7 +84,7 @@ def expand(exp: Experiment) -> list[RunSpec]:
                         scenario,
                         instance,
                         problem,
-                        solver,
+                        own,
                         search,
                     )
                 )
@@ -155,6 +156,7 @@ def record(spec: RunSpec, domain: Domain, problem: Problem, result: RunResult) -
         "case": spec.case,
         "method": spec.method,
         "search": spec.search[0],
+        "solver": spec.solver[0],
         "run": spec.run,
         "seed": spec.scenario.seed,
         "scenario": spec.scenario.name,
