@@ -111,3 +111,20 @@ def test_sampled_scenarios_are_not_evaluation_scenarios():
 
     seeds = [s.seed for s in sample_scenarios(root, Stall(), np.random.default_rng(0), 50)]
     assert min(seeds) >= SAMPLED_SEED_BASE
+
+
+def test_non_delay_candidates_leave_no_agent_idle_beside_work_it_could_start():
+    from hindsched.domains.incapacitated import IncapacitatedDomain
+    from hindsched.searches.osco import _non_delay
+
+    domain = IncapacitatedDomain({"assemblies": 1, "seed": 15, "recovery_range": (30, 50)})
+    root = State.initial(domain.generate())
+    plain = Expectation({"scenarios": 6}).decide(root, domain, solver())
+    delayed = [a["action"] for a in plain.stats["alternatives"]]
+    strict = Expectation({"scenarios": 6, "non_delay": True}).decide(root, domain, solver())
+    kept = [make_action(map(tuple, a["action"])) for a in strict.stats["alternatives"]]
+    optimistic = Reactive().decide(root, domain, solver()).action
+    assert all(_non_delay(root, a) or a == optimistic for a in kept)
+    assert not _non_delay(root, ())  # waiting while work is ready is a delay
+    assert len(kept) <= len(delayed)
+    check_action(root, strict.action)

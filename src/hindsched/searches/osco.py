@@ -76,6 +76,11 @@ class OSCOOptions(PluginOptions):
     max_time_s: float | None = Field(
         default=None, gt=0, description="stop a decision's sampling and evaluation after this"
     )
+    non_delay: bool = Field(
+        default=False,
+        description="drop candidates leaving an agent idle beside a ready task it could start "
+        "(the optimistic plan's action stays)",
+    )
     estimator: dict[str, Any] = Field(
         default_factory=lambda: {"name": "dispatch", "rule": "eft"},
         description="regret only: the solver plugin (name and options) of the quick schedules",
@@ -209,7 +214,8 @@ class OnlineStochastic(Search):
 
     def _candidates(self, rnd: _Round, optimistic: Action) -> list[Action]:
         """The most voted first actions, the optimistic plan's among them."""
-        ranked = sorted(rnd.votes, key=lambda a: (-rnd.votes[a], a != optimistic, a))
+        voted = [a for a in rnd.votes if not self.options.non_delay or _non_delay(rnd.state, a)]
+        ranked = sorted(voted, key=lambda a: (-rnd.votes[a], a != optimistic, a))
         chosen = ranked[: self.options.candidates]
         if optimistic not in chosen:
             chosen = [*chosen[: self.options.candidates - 1], optimistic]
@@ -337,6 +343,16 @@ class Regret(OnlineStochastic):
         if not schedule.has_solution or schedule.makespan is None:
             return None
         return float(nxt.time + schedule.makespan)
+
+
+def _non_delay(state: State, action: Action) -> bool:
+    """Whether no agent the action leaves idle could start a task it leaves ready."""
+    busy = {a for _, a in action}
+    started = {t for t, _ in action}
+    idle = set(state.idle_agents) - busy
+    return not any(
+        a in idle for t in state.ready if t not in started for a in state.problem.task(t).durations
+    )
 
 
 def _late(deadline: float | None) -> bool:
