@@ -47,6 +47,7 @@ def main() -> None:
     parser.add_argument("results", type=Path, nargs="+")
     parser.add_argument("--bounds", type=Path, help="bounds.jsonl of benchmarks/clairvoyant.py")
     parser.add_argument("--baseline", default="reactive")
+    parser.add_argument("--methods", nargs="*", help="only these methods (default: all)")
     args = parser.parse_args()
     try:
         rows = [r for p in args.results for r in read(p)]
@@ -57,7 +58,7 @@ def main() -> None:
         print(f"osco.py: {err}", file=sys.stderr)
         sys.exit(2)
     by = {(r["case"], r["method"], r["run"]): r for r in rows}
-    methods = list(dict.fromkeys(r["method"] for r in rows))
+    methods = [m for m in dict.fromkeys(r["method"] for r in rows) if m in (args.methods or [m])]
     for case in dict.fromkeys(r["case"] for r in rows):
         base = {k[2]: v["makespan"] for k, v in by.items() if k[:2] == (case, args.baseline)}
         room = [base[i] - bounds[(case, i)] for i in base if (case, i) in bounds]
@@ -70,7 +71,7 @@ def main() -> None:
                 f"({100 * statistics.fmean(room) / statistics.fmean(base.values()):.1f} %).\n"
             )
         print(
-            f"| method | n | mean ± se | {args.baseline} − method ± se | better / same / worse "
+            f"| method | n | mean ± se | {args.baseline} − method ± se | method better / same / worse "
             "| paired p | share of room | failures/run | s/decision (mean, median, max) |"
         )
         print("|---|---:|---:|---:|---|---:|---:|---:|---|")
