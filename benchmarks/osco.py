@@ -71,8 +71,9 @@ def main() -> None:
                 f"({100 * statistics.fmean(room) / statistics.fmean(base.values()):.1f} %).\n"
             )
         print(
-            f"| method | n | mean ± se | {args.baseline} − method ± se | method better / same / worse "
-            "| paired p | share of room | failures/run | s/decision (mean, median, max) |"
+            f"| method | n | mean ± se | {args.baseline} − method ± se "
+            "| method better / same / worse | paired p | share of room | failures/run "
+            "| s/decision (mean, median, max) |"
         )
         print("|---|---:|---:|---:|---|---:|---:|---:|---|")
         for m in methods:
