@@ -148,6 +148,13 @@ class Domain:
                 return o
         return ordered[-1]
 
+    def fails_in(self, state: State, task: str, agent: str, scenario: Scenario) -> bool:
+        """Whether ``scenario`` makes ``agent`` doing ``task`` fail. By default the attempt's
+        own outcome decides; a domain whose failures are latent (they show at a later test,
+        like ``failure_testing``) overrides this. The clairvoyant bound and the scenario
+        searches enumerate the attempts for which this is true."""
+        return not self.realize(state, task, agent, scenario).nominal
+
 
 def _copy_task(task: Task, new_id: str, kind: str, origin: str) -> Task:
     attrs = dict(task.attrs)

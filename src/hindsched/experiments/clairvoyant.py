@@ -13,9 +13,9 @@ makespan of every policy, and on how far any search can get ahead of reactive
 replanning.
 
 An attempt is a candidate when the scenario fails it: its own outcome is a failure
-(``incapacitated``, problem files), or — for a domain with a ``fails_in(state, task,
-agent, scenario)`` method — it fails latently. In ``failure_testing`` (Sec. III-D) a
-failing attempt ends normally and shows at its covering test; knowing the draws, its
+(``incapacitated``, problem files), or it fails latently — as the domain's
+``fails_in`` says (``hindsched.core.clairvoyance`` enumerates the cases). In
+``failure_testing`` (Sec. III-D) a failing attempt ends normally and shows at its covering test; knowing the draws, its
 rework, reassembly copy and re-test are anticipated after that test (the domain's
 ``anticipate``, the mitigation of eq. 13), or the attempt is handed to an agent whose
 draw passes (eq. 14). A reassembly copy has its own draw, so it brings its own
@@ -28,6 +28,8 @@ import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from hindsched.core.clairvoyance import Case
+from hindsched.core.clairvoyance import clairvoyant_cases as cases_from
 from hindsched.core.domain import Attempt, Domain, Scenario
 from hindsched.core.errors import HindschedError
 from hindsched.core.model import Problem
@@ -41,12 +43,7 @@ __all__ = [
     "ClairvoyantBound",
     "clairvoyant_bound",
     "clairvoyant_cases",
-    "fails",
 ]
-
-Case = tuple[frozenset[Attempt], frozenset[Attempt]]
-"""A way to meet a scenario: the candidate attempts made (they fail), those avoided."""
-
 
 @dataclass(frozen=True)
 class ClairvoyantBound:
@@ -72,48 +69,7 @@ class ClairvoyantBound:
 def clairvoyant_cases(problem: Problem, domain: Domain, scenario: Scenario) -> Iterator[Case]:
     """Every way of making or avoiding the attempts ``scenario`` fails, from the initial
     state of ``problem`` (redos of failed attempts included)."""
-    root = State.initial(problem)
-    stack: list[Case] = [(frozenset(), frozenset())]
-    while stack:
-        failing, avoided = stack.pop()
-        pending = _first_candidate(root, domain, scenario, failing, avoided)
-        if pending is None:
-            yield failing, avoided
-            continue
-        stack.append((failing, avoided | {pending}))
-        stack.append((failing | {pending}, avoided))
-
-
-def _first_candidate(
-    root: State,
-    domain: Domain,
-    scenario: Scenario,
-    failing: frozenset[Attempt],
-    avoided: frozenset[Attempt],
-) -> Attempt | None:
-    """The first attempt, in problem order, that the scenario fails and the case has not
-    decided; tasks pinned to a failing attempt are decided."""
-    state = root.with_problem(domain.anticipate(root, failing)) if failing else root
-    pinned = {task for task, _ in failing}
-    for task in state.problem.tasks:
-        if task.id in pinned:
-            continue
-        for agent in task.durations:
-            attempt = (task.id, agent)
-            if attempt in avoided:
-                continue
-            if fails(domain, state, task.id, agent, scenario):
-                return attempt
-    return None
-
-
-def fails(domain: Domain, state: State, task: str, agent: str, scenario: Scenario) -> bool:
-    """Whether ``scenario`` fails ``agent`` doing ``task``: latently, if the domain says so
-    (``fails_in``), else by the attempt's own outcome."""
-    latent = getattr(domain, "fails_in", None)
-    if latent is not None:
-        return bool(latent(state, task, agent, scenario))
-    return not domain.realize(state, task, agent, scenario).nominal
+    return cases_from(State.initial(problem), domain, scenario)
 
 
 class BoundTimeLimit(HindschedError):
