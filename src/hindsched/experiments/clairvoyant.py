@@ -16,8 +16,8 @@ An attempt is a candidate when the scenario fails it: its own outcome is a failu
 (``incapacitated``, problem files), or it fails latently — as the domain's
 ``fails_in`` says (``hindsched.core.clairvoyance`` enumerates the cases). In
 ``failure_testing`` (Sec. III-D) a failing attempt ends normally and shows at its
-covering test; knowing the draws, its rework, reassembly copy and re-test are anticipated after that test (the domain's
-``anticipate``, the mitigation of eq. 13), or the attempt is handed to an agent whose
+covering test; knowing the draws, its rework, reassembly copy and re-test are
+anticipated after that test (the domain's ``anticipate``, the mitigation of eq. 13), or the attempt is handed to an agent whose
 draw passes (eq. 14). A reassembly copy has its own draw, so it brings its own
 candidates, like a redo.
 """
