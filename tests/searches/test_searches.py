@@ -13,6 +13,7 @@ from hindsched.core.simulator import check_execution, simulate
 from hindsched.core.state import State
 from hindsched.searches.ho import HindsightOptimization
 from hindsched.searches.reactive import Reactive
+from hindsched.searches.scenarios import sample_scenarios
 from hindsched.solvers.cpsat import CpSatSolver
 from searches.toy import Fixable, Stall, mitigation_problem, prevention_problem
 
@@ -35,7 +36,13 @@ def solver():
     return CpSatSolver({"workers": 1, "time_limit_s": 10})
 
 
-PAPER = {"unexplored": "ignore", "reuse_tree": False}  # Alg. 2 and eq. (15) as written
+PAPER = {  # Alg. 2 and eq. (15) as written
+    "value": "tree",
+    "unexplored": "ignore",
+    "reuse_tree": False,
+    "min_path_prob": 0.0,
+    "ucb_relative": False,
+}
 
 
 @pytest.mark.parametrize("mode", [{}, PAPER], ids=["defaults", "paper"])
@@ -66,8 +73,13 @@ def test_mitigation_schedules_the_risky_task_first_and_reactive_does_not(mode):
     assert decision.stats["mitigation"] >= 1
     reactive = Reactive().decide(root, domain, solver())
     assert reactive.action == make_action([("tau1", "A1"), ("tau2", "A2")])
-    # the alternative HO rejected costs 20 + 10 p in expectation
-    assert sorted(decision.stats["root_costs"]) == pytest.approx([21.0, 23.0])
+    if mode:  # the tree: the alternative HO rejected costs 20 + 10 p in expectation
+        assert sorted(decision.stats["root_costs"]) == pytest.approx([21.0, 23.0])
+    else:  # sampled: 20, or 30 on the sampled scenarios where tau3 fails
+        fails = [s.draw("tau3") < 0.3 for s in sample_scenarios(0, "0/0", 16)]
+        costs = [a["expected_makespan"] for a in decision.stats["alternatives"]]
+        assert costs == pytest.approx([21.0, 20 + 10 * sum(fails) / 16])
+        assert decision.stats["scenarios"] == 16 and decision.stats["chosen"] == "mitigation"
 
 
 def test_ho_beats_reactive_on_the_mitigation_problem_under_common_random_numbers():
@@ -81,7 +93,9 @@ def test_ho_beats_reactive_on_the_mitigation_problem_under_common_random_numbers
             simulate(problem, domain, s, solver(), Scenario(i)).makespan for i in range(8)
         ]
     assert sum(makespans["ho"]) < sum(makespans["reactive"])
-    assert all(m == 21 for m in makespans["ho"])
+    # mitigating ends at 21 whatever happens; HO mitigates unless its own samples (16)
+    # show too few failures of tau3 for a significant gain
+    assert sum(m == 21 for m in makespans["ho"]) >= 6
 
 
 @pytest.mark.parametrize("name", sorted(SEARCH_OPTIONS))
@@ -131,12 +145,12 @@ def test_ho_is_reproducible_and_workers_give_the_serial_result():
         pooled.close()
     assert serial[0].action == serial[1].action == parallel.action
     assert serial[0].expected_makespan == parallel.expected_makespan
-    assert serial[0].stats["root_costs"] == parallel.stats["root_costs"]
+    assert serial[0].stats["alternatives"] == parallel.stats["alternatives"]
 
 
 def test_a_reused_tree_carries_over_to_the_state_reached():
     problem, domain = mitigation_problem(0.3), Fixable()
-    ho = HindsightOptimization({"exploration_calls": 4, "exploitation_calls": 8})
+    ho = HindsightOptimization({"exploration_calls": 4, "exploitation_calls": 8, "value": "tree"})
     first = ho.decide(State.initial(problem), domain, solver())
     tree = ho._tree
     act = tree.root.children[first.action]
@@ -145,6 +159,6 @@ def test_a_reused_tree_carries_over_to_the_state_reached():
     assert ho._tree.root is reached  # the same node, its statistics kept
     assert second.action in reached.children
     fresh = HindsightOptimization(
-        {"exploration_calls": 4, "exploitation_calls": 8, "reuse_tree": False}
+        {"exploration_calls": 4, "exploitation_calls": 8, "reuse_tree": False, "value": "tree"}
     ).decide(reached.state, domain, solver())
     assert fresh.action == second.action

@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 
-from hindsched.core.domain import Attempt, Domain
+from hindsched.core.domain import Attempt, Domain, Outcome
 from hindsched.core.dynamics import possible_outcomes
 from hindsched.core.state import Phase, State
 
@@ -128,6 +128,21 @@ class SchedulingProblem:
         return max(chain, load)
 
 
+def _running_outcome(
+    state: State, domain: Domain, task: str, agent: str, start: int, failing: frozenset[Attempt]
+) -> Outcome:
+    """How a running attempt ends in this determinization: the domain's planned outcome
+    knowing ``failing`` (a running attempt known to fail ends at its failure time, eq. 13)
+    when it can still happen, else the most likely outcome still possible."""
+    options = possible_outcomes(state, domain, task, agent, start)
+    if failing:
+        planned = domain.planned_outcome(state, task, agent, failing)
+        for o in options:
+            if (o.label, o.duration, o.detail) == (planned.label, planned.duration, planned.detail):
+                return o
+    return max(options, key=lambda o: (o.probability, o.nominal))
+
+
 def determinize(
     state: State,
     domain: Domain | None = None,
@@ -156,8 +171,7 @@ def determinize(
         ts = state.of(task_id)
         if ts.phase is Phase.RUNNING:
             assert ts.agent is not None and ts.start is not None
-            options = possible_outcomes(state, domain, task_id, ts.agent, ts.start)
-            best = max(options, key=lambda o: (o.probability, o.nominal))
+            best = _running_outcome(state, domain, task_id, ts.agent, ts.start, failing)
             remaining = ts.start + best.duration - state.time
             modes.append(((agent_index[ts.agent], remaining),))
             running.append(i)

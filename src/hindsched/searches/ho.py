@@ -12,18 +12,29 @@ probable unexplored leaf at action nodes) and reasoned about in hindsight:
 
 The trajectories are merged into the tree and costs backed up (eq. 15). The
 exploration stage uses all three mechanisms, the exploitation stage recovery
-only. The root action of lowest expected makespan is returned.
+only. The root action of lowest expected makespan is returned (``value: tree``,
+with ``unexplored: ignore``, ``reuse_tree: false``, ``min_path_prob: 0`` and
+``ucb_relative: false`` it is Algorithm 2 as written).
+
+By default (``value: scenarios``) the root decision is sound instead: the same
+three mechanisms make candidate root plans — the optimistic plan (eq. 12 from
+the root), and per failure set the sampled scenarios reveal, a mitigation plan
+(eq. 13) and a prevention plan (eq. 14) — and every candidate is valued on the
+same sampled scenarios with recovery plans at each deviation
+(:mod:`hindsched.searches.scenarios`); the optimistic plan is left only for a
+candidate whose paired improvement is significant.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Mapping
 from typing import Any, Literal
 
 from pydantic import Field
 
-from hindsched.core.domain import Attempt, Domain
+from hindsched.core.domain import Attempt, Domain, Scenario
 from hindsched.core.errors import InvalidActionError
 from hindsched.core.options import PluginOptions
 from hindsched.core.plugins import get_plugin
@@ -32,6 +43,14 @@ from hindsched.core.solver import Solver
 from hindsched.core.state import Phase, State
 from hindsched.searches.parallel import SolvePool
 from hindsched.searches.planner import Plan, Planner, Request
+from hindsched.searches.scenarios import (
+    Candidate,
+    Rollout,
+    choose,
+    rollout,
+    sample_scenarios,
+    suffix,
+)
 from hindsched.searches.tree import ActionNode, PolicyTree, StateNode
 
 __all__ = ["HOOptions", "HindsightOptimization"]
@@ -87,6 +106,26 @@ class HOOptions(PluginOptions):
         default="min",
         description="a state's cost: min over actions (eq. 15) or its most visited action's",
     )
+    ucb_relative: bool = Field(
+        default=True, description="scale ucb_c by the root's cost (false: the paper's term)"
+    )
+    value: Literal["scenarios", "tree"] = Field(
+        default="scenarios",
+        description="root plans valued on common sampled scenarios, or by the tree (eq. 15)",
+    )
+    scenarios: int = Field(
+        default=16, ge=1, description="sampled scenarios every candidate root plan is run on"
+    )
+    confidence_z: float = Field(
+        default=1.0,
+        ge=0,
+        description="leave the optimistic plan only for a paired gain above z standard errors",
+    )
+    prevent_all: bool = Field(
+        default=True,
+        description="also a prevention candidate without every risky attempt a safe agent can do",
+    )
+    sample_seed: int = Field(default=0, description="seed of the sampled scenarios")
 
 
 class HindsightOptimization(Search):
@@ -105,12 +144,17 @@ class HindsightOptimization(Search):
         self._planner: Planner | None = None
         self._tree: PolicyTree | None = None
         self._estimates: tuple[Domain, Planner] | None = None
+        self._candidates: list[Candidate] = []
+        self._seed = seed
+        self._decisions = 0
 
     def close(self) -> None:
         """Stop worker processes."""
         self._pool.close()
 
     def decide(self, state: State, domain: Domain, solver: Solver) -> Decision:
+        if self.options.value == "scenarios":
+            return self._decide_on_scenarios(state, domain, solver)
         began = time.perf_counter()
         planner = self._planner_for(domain, solver)
         calls0, hits0 = planner.calls, planner.hits
@@ -137,8 +181,52 @@ class HindsightOptimization(Search):
             "root_costs": sorted(
                 round(a.cost, 3) for a in tree.root.children.values() if a.cost is not None
             ),
+            "alternatives": [
+                {"action": [list(p) for p in a.action], "expected_makespan": a.cost}
+                for a in sorted(
+                    (a for a in tree.root.children.values() if a.cost is not None),
+                    key=lambda a: (a.cost, -a.visits),
+                )
+            ],
+            "budget_s": self.options.max_time_s,
+            "used_s": time.perf_counter() - began,
+            "unexplored": tree.unexplored() if run.out_of_time() else 0,
         }
         return Decision(best.action, best.cost, stats, time.perf_counter() - began)
+
+    def _decide_on_scenarios(self, state: State, domain: Domain, solver: Solver) -> Decision:
+        began = time.perf_counter()
+        planner = self._planner_for(domain, solver)
+        calls0, hits0 = planner.calls, planner.hits
+        # fresh samples per decision: sampling errors do not persist along a run
+        samples = sample_scenarios(
+            self._seed, f"{self.options.sample_seed}/{self._decisions}", self.options.scenarios
+        )
+        self._decisions += 1
+        ev = _Evaluation(self.options, planner, state, samples, began)
+        ev.seed(self._candidates)
+        if not ev.candidates:
+            raise InvalidActionError(
+                f"search ho: solver {solver.name} found no schedule at t={state.time}"
+            )
+        ev.run()
+        chosen, gain = choose(ev.candidates, ev.done, self.options.confidence_z)
+        self._candidates = [chosen]  # followed on while the state stays on its course
+        stats = {
+            **ev.counts,
+            "solver_calls": planner.calls - calls0,
+            "cache_hits": planner.hits - hits0,
+            "candidates": len(ev.candidates),
+            "scenarios": ev.done,
+            "chosen": chosen.kind,
+            "gain": round(gain, 3),
+            "alternatives": ev.alternatives(),
+            "budget_s": self.options.max_time_s,
+            "used_s": time.perf_counter() - began,
+            "unexplored": ev.unexplored(),
+        }
+        expected = chosen.mean(ev.done) if ev.done else float(chosen.plan.makespan)
+        return Decision(chosen.action, expected, stats, time.perf_counter() - began)
 
     def _keep_optimistic(self, tree: PolicyTree, planner: Planner, best: ActionNode) -> ActionNode:
         """The optimistic plan's action unless ``best`` beats it by the switch margin."""
@@ -215,7 +303,7 @@ class _Run:
             p_left = wants_p and c["prevention"] < o.exploration_calls
             if not (m_left or p_left) or c["recovery"] >= o.exploitation_calls:
                 return
-            node = self.tree.select(o.ucb_c)
+            node = self.tree.select(o.ucb_c, o.ucb_relative)
             if node is None:
                 return
             self.iterate(node, m_left, p_left)
@@ -225,7 +313,7 @@ class _Run:
         if not self.o.recovery:
             return
         while self.counts["recovery"] < self.o.exploitation_calls and not self.out_of_time():
-            node = self.tree.select(self.o.ucb_c)
+            node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
             if node is None:
                 return
             self.recover(node)
@@ -272,6 +360,188 @@ class _Run:
         c["merged"] += merged.merged
         c["new_actions"] += merged.new_actions
         c["shared_steps"] += merged.shared_steps
+
+
+class _Evaluation:
+    """One decision's candidate root plans and their rollouts on the common scenarios."""
+
+    def __init__(
+        self,
+        options: HOOptions,
+        planner: Planner,
+        root: State,
+        samples: list[Scenario],
+        began: float,
+    ) -> None:
+        self.o = options
+        self.planner = planner
+        self.root = root
+        self.samples = samples
+        self.deadline = None if options.max_time_s is None else began + options.max_time_s
+        self.candidates: list[Candidate] = []
+        self.done = 0  # scenarios every candidate has been run on
+        self._seen: set[tuple[object, ...]] = set()
+        self.counts = {"recovery": 0, "mitigation": 0, "prevention": 0, "rounds": 0}
+
+    def out_of_time(self) -> bool:
+        return self.deadline is not None and time.perf_counter() > self.deadline
+
+    def over_budget(self) -> bool:
+        return self.out_of_time() or self.counts["recovery"] >= self.o.exploitation_calls
+
+    def _add(self, plan: Plan | None, kind: str) -> None:
+        if plan is None or not plan.trajectory.steps:
+            return
+        key = plan.trajectory.actions
+        if key not in self._seen:
+            self._seen.add(key)
+            self.candidates.append(Candidate(plan, kind))
+
+    def seed(self, previous: list[Candidate]) -> None:
+        """The plan followed so far (its rest, when the state is on it) first, then the
+        optimistic plan from here and the other earlier candidates still on course."""
+        rests = [(suffix(c.plan, self.root), c.kind) for c in previous]
+        if rests and rests[0][0] is not None:
+            self._add(rests[0][0], rests[0][1])
+        if not self.candidates or self.candidates[0].kind != "optimistic":
+            warm = previous[0].plan.schedule if previous else None
+            self._add(
+                self._solve([Request(self.root, warm_start=warm)], "recovery")[0], "optimistic"
+            )
+        for plan, kind in rests[1:]:
+            self._add(plan, kind)
+
+    def _solve(self, requests: list[Request], kind: str) -> list[Plan | None]:
+        calls = self.planner.calls
+        plans = self.planner.plan_many(requests)
+        if kind == "recovery":
+            self.counts[kind] += self.planner.calls - calls  # cache hits are free
+        else:
+            self.counts[kind] += len(requests)
+        return plans
+
+    def run(self) -> None:
+        """Value the first candidate on every scenario; make mitigation and prevention
+        candidates from the failures met; value everything on common scenarios."""
+        if self.over_budget():
+            return
+        first = self.candidates[:1]
+        revealed = self._round(first, self.samples)
+        if any(math.isinf(m) for m in first[0].makespans):
+            first[0].makespans = []  # it cannot finish somewhere: rely on the rest
+        self._make_candidates(revealed)
+        rest = self.candidates[1:]
+        for k in range(len(self.samples)):
+            # at least two common scenarios for a paired comparison, unless out of time
+            if rest and k > 0 and (self.out_of_time() or (k >= 2 and self.over_budget())):
+                break
+            if rest:
+                self._round(rest, self.samples[k : k + 1])
+            self.done = k + 1
+        if not first[0].makespans:
+            self.done = 0
+
+    def _round(self, cands: list[Candidate], samples: list[Scenario]) -> list[frozenset[Attempt]]:
+        """Run each candidate on each sample, their recovery requests solved batch by batch."""
+        runs: list[tuple[Candidate, Rollout]] = [
+            (c, rollout(c.plan, s, self.planner.domain)) for s in samples for c in cands
+        ]
+        results: list[tuple[float, frozenset[Attempt]] | None] = [None] * len(runs)
+        pending: dict[int, Request] = {}
+        for i, (_, gen) in enumerate(runs):
+            self._step(i, gen, None, pending, results, first=True)
+        while pending:
+            order = sorted(pending)
+            plans = self._solve([pending[i] for i in order], "recovery")
+            pending = {}
+            for i, plan in zip(order, plans, strict=True):
+                self._step(i, runs[i][1], plan, pending, results)
+        self.counts["rounds"] += 1
+        out = []
+        for (c, _), res in zip(runs, results, strict=True):
+            assert res is not None
+            c.makespans.append(res[0])
+            out.append(res[1])
+        return out
+
+    @staticmethod
+    def _step(
+        i: int,
+        gen: Rollout,
+        plan: Plan | None,
+        pending: dict[int, Request],
+        results: list[tuple[float, frozenset[Attempt]] | None],
+        first: bool = False,
+    ) -> None:
+        try:
+            pending[i] = next(gen) if first else gen.send(plan)
+        except StopIteration as stop:
+            results[i] = stop.value
+
+    def _make_candidates(self, revealed: list[frozenset[Attempt]]) -> None:
+        """Mitigation and prevention plans per failure set met, most frequent first."""
+        o = self.o
+        freq: dict[frozenset[Attempt], int] = {}
+        for f in revealed:
+            if f:
+                freq[f] = freq.get(f, 0) + 1
+        sets = sorted(freq, key=lambda f: (-freq[f], sorted(f)))
+        base = self.candidates[0].plan.schedule
+        requests: list[tuple[str, Request]] = []
+        if o.mitigation:
+            requests += [
+                ("mitigation", Request(self.root, f, warm_start=base))
+                for f in sets[: o.exploration_calls]
+            ]
+        if o.prevention:
+            forbids = [_preventable(self.root, f) for f in sets]
+            if o.prevent_all:
+                forbids.append(_risky(self.root))
+            unique = list(dict.fromkeys(f for f in forbids if f))
+            requests += [
+                ("prevention", Request(self.root, forbidden=f, warm_start=base))
+                for f in unique[: o.exploration_calls]
+            ]
+        if not requests:
+            return
+        for kind in ("mitigation", "prevention"):
+            self.counts[kind] += sum(k == kind for k, _ in requests)
+        plans = self.planner.plan_many([r for _, r in requests])
+        for (kind, _), plan in zip(requests, plans, strict=True):
+            self._add(plan, kind)
+
+    def alternatives(self) -> list[dict[str, object]]:
+        """The root actions weighed, best first, each at its best plan's sampled mean."""
+        if not self.done:
+            c = self.candidates[0]
+            return [{"action": [list(p) for p in c.action], "expected_makespan": c.plan.makespan}]
+        best: dict[tuple[tuple[str, str], ...], float] = {}
+        for c in self.candidates:
+            m = c.mean(self.done)
+            best[c.action] = min(m, best.get(c.action, math.inf))
+        return [
+            {"action": [list(p) for p in a], "expected_makespan": m}
+            for a, m in sorted(best.items(), key=lambda x: x[1])
+        ]
+
+    def unexplored(self) -> int:
+        """Candidate rollouts on common scenarios left undone."""
+        return (
+            (len(self.candidates) - 1) * (len(self.samples) - self.done)
+            if self.done
+            else (len(self.candidates) * len(self.samples))
+        )
+
+
+def _risky(root: State) -> frozenset[Attempt]:
+    """Every risky attempt on a task not started yet that a safe agent could take instead."""
+    out = set()
+    for task_id in root.pending:
+        task = root.problem.task(task_id)
+        risky = {a for a in task.durations if task.failure_prob(a) > 0}
+        if risky and len(risky) < len(task.durations):
+            out.update((task_id, a) for a in risky)
+    return frozenset(out)
 
 
 def _preventable(root: State, failing: frozenset[Attempt]) -> frozenset[Attempt]:

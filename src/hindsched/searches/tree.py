@@ -227,12 +227,13 @@ class PolicyTree:
             _update_action(act, self.floor)
             current = act.parent
 
-    def select(self, c: float) -> StateNode | None:
+    def select(self, c: float, relative: bool = True) -> StateNode | None:
         """SELECTNODE (Alg. 2, lines 19-27): descend by the lower confidence bound at state
         nodes and toward the most probable unexplored leaf at action nodes; None when
-        every leaf is explored."""
+        every leaf is explored. ``relative`` scales ``c`` by the root's cost (else the
+        paper's unscaled term)."""
         v = self.root
-        scale = abs(self.root.cost) if self.root.cost else 1.0
+        scale = abs(self.root.cost) if self.root.cost and relative else 1.0
         while True:
             if not v.explored:
                 return v
@@ -242,6 +243,19 @@ class PolicyTree:
             log_n = math.log(max(v.visits, 1))
             a = min(options, key=lambda a: _lower_bound(a, log_n, c * scale))
             v = max(a.children.values(), key=_leaf_priority)
+
+    def unexplored(self) -> int:
+        """Unexplored, selectable contingency states (above the probability floor)."""
+        count = 0
+        stack = [self.root]
+        while stack:
+            n = stack.pop()
+            if not n.explored:
+                count += n.path_prob >= self.floor
+                continue
+            for a in n.children.values():
+                stack.extend(a.children.values())
+        return count
 
     def best_action(self) -> ActionNode | None:
         """The root action of lowest cost (more visits break ties)."""
