@@ -12,7 +12,7 @@ searches:
   - {name: reactive}
   - {name: lookahead}
   - {name: ho, label: ho-paper, exploration_calls: 20, exploitation_calls: 40,
-     unexplored: ignore, reuse_tree: false}
+     value: tree, unexplored: ignore, reuse_tree: false}
   - {name: ho, exploration_calls: 20, exploitation_calls: 40}
 runs: 150
 seed: 0

@@ -14,7 +14,7 @@ searches:
   - {name: mcts, iterations: 300}
   - {name: lookahead}
   - {name: ho, label: ho-paper, exploration_calls: 10, exploitation_calls: 30,
-     unexplored: ignore, reuse_tree: false}
+     value: tree, unexplored: ignore, reuse_tree: false}
   - {name: ho, exploration_calls: 10, exploitation_calls: 30}
 runs: 11
 scenarios: predefined
