@@ -123,7 +123,8 @@ def test_decision_stats_report_the_budget_and_what_was_left():
     assert full.stats["budget_s"] is None and full.stats["unexplored"] == 0
     assert full.stats["used_s"] >= 0
     alts = full.stats["alternatives"]
-    assert alts[0]["action"] == [list(p) for p in full.action]
+    assert [list(p) for p in full.action] in [a["action"] for a in alts]
+    assert len(alts) == 2  # tau2 first (optimistic) and tau3 first (mitigation)
     assert [a["expected_makespan"] for a in alts] == sorted(a["expected_makespan"] for a in alts)
     # a tiny wall-clock budget: still an action (the optimistic plan's at least)
     hurried = HindsightOptimization({"max_time_s": 1e-6}).decide(

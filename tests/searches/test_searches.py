@@ -20,6 +20,9 @@ from searches.toy import Fixable, Stall, mitigation_problem, prevention_problem
 from conftest import two_robot_problem
 from reference import optimal_makespan
 
+# enough samples (32 to select, 32 to confirm) to see a gain of 2 against a spread of 4.6
+SAMPLED = {"scenarios": 64, "exploitation_calls": 40}
+
 SEARCH_OPTIONS = {
     "ho": {"exploration_calls": 6, "exploitation_calls": 12},
     "mcts": {"iterations": 60},
@@ -50,7 +53,7 @@ def test_prevention_assigns_the_safe_agent_and_reactive_does_not(mode):
     problem, domain = prevention_problem(0.3), Stall()
     root = State.initial(problem)
     ho = HindsightOptimization(
-        {"exploration_calls": 5, "exploitation_calls": 10, "mitigation": False, **mode}
+        {"exploration_calls": 5, "exploitation_calls": 10, "mitigation": False, **(mode or SAMPLED)}
     )
     decision = ho.decide(root, domain, solver())
     assert decision.action == make_action([("X", "R2"), ("Z", "R1")])
@@ -65,7 +68,7 @@ def test_mitigation_schedules_the_risky_task_first_and_reactive_does_not(mode):
     problem, domain = mitigation_problem(0.3), Fixable()
     root = State.initial(problem)
     ho = HindsightOptimization(
-        {"exploration_calls": 5, "exploitation_calls": 10, "prevention": False, **mode}
+        {"exploration_calls": 5, "exploitation_calls": 10, "prevention": False, **(mode or SAMPLED)}
     )
     decision = ho.decide(root, domain, solver())
     assert decision.action == make_action([("tau1", "A1"), ("tau3", "A2")])
@@ -75,11 +78,12 @@ def test_mitigation_schedules_the_risky_task_first_and_reactive_does_not(mode):
     assert reactive.action == make_action([("tau1", "A1"), ("tau2", "A2")])
     if mode:  # the tree: the alternative HO rejected costs 20 + 10 p in expectation
         assert sorted(decision.stats["root_costs"]) == pytest.approx([21.0, 23.0])
-    else:  # sampled: 20, or 30 on the sampled scenarios where tau3 fails
-        fails = [s.draw("tau3") < 0.3 for s in sample_scenarios(0, "0/0", 16)]
+    else:  # sampled: 20, or 30 on the selection scenarios where tau3 fails
+        fails = [s.draw("tau3") < 0.3 for s in sample_scenarios(0, "0/0", 64)[:32]]
         costs = [a["expected_makespan"] for a in decision.stats["alternatives"]]
-        assert costs == pytest.approx([21.0, 20 + 10 * sum(fails) / 16])
-        assert decision.stats["scenarios"] == 16 and decision.stats["chosen"] == "mitigation"
+        assert costs == pytest.approx([21.0, 20 + 10 * sum(fails) / 32])
+        assert decision.stats["scenarios"] == 32 and decision.stats["confirmed_on"] == 32
+        assert decision.stats["chosen"] == "mitigation"
 
 
 def test_ho_beats_reactive_on_the_mitigation_problem_under_common_random_numbers():

@@ -50,6 +50,7 @@ from hindsched.searches.scenarios import (
     rollout,
     sample_scenarios,
     suffix,
+    worse,
 )
 from hindsched.searches.tree import ActionNode, PolicyTree, StateNode
 
@@ -114,7 +115,7 @@ class HOOptions(PluginOptions):
         description="root plans valued on common sampled scenarios, or by the tree (eq. 15)",
     )
     scenarios: int = Field(
-        default=16, ge=1, description="sampled scenarios every candidate root plan is run on"
+        default=32, ge=2, description="sampled scenarios every candidate root plan is run on"
     )
     confidence_z: float = Field(
         default=1.0,
@@ -124,6 +125,17 @@ class HOOptions(PluginOptions):
     prevent_all: bool = Field(
         default=True,
         description="also a prevention candidate without every risky attempt a safe agent can do",
+    )
+    holdout: float = Field(
+        default=0.5,
+        ge=0,
+        lt=1,
+        description="share of the scenarios kept out of the selection to confirm a switch on",
+    )
+    race_z: float = Field(
+        default=2.0,
+        gt=0,
+        description="stop valuing a candidate once worse than the first by z standard errors",
     )
     sample_seed: int = Field(default=0, description="seed of the sampled scenarios")
 
@@ -210,7 +222,7 @@ class HindsightOptimization(Search):
                 f"search ho: solver {solver.name} found no schedule at t={state.time}"
             )
         ev.run()
-        chosen, gain = choose(ev.candidates, ev.done, self.options.confidence_z)
+        chosen, gain = ev.chosen, ev.gain
         self._candidates = [chosen]  # followed on while the state stays on its course
         stats = {
             **ev.counts,
@@ -218,6 +230,7 @@ class HindsightOptimization(Search):
             "cache_hits": planner.hits - hits0,
             "candidates": len(ev.candidates),
             "scenarios": ev.done,
+            "confirmed_on": ev.confirmed,
             "chosen": chosen.kind,
             "gain": round(gain, 3),
             "alternatives": ev.alternatives(),
@@ -225,7 +238,7 @@ class HindsightOptimization(Search):
             "used_s": time.perf_counter() - began,
             "unexplored": ev.unexplored(),
         }
-        expected = chosen.mean(ev.done) if ev.done else float(chosen.plan.makespan)
+        expected = ev.expected()
         return Decision(chosen.action, expected, stats, time.perf_counter() - began)
 
     def _keep_optimistic(self, tree: PolicyTree, planner: Planner, best: ActionNode) -> ActionNode:
@@ -379,7 +392,9 @@ class _Evaluation:
         self.samples = samples
         self.deadline = None if options.max_time_s is None else began + options.max_time_s
         self.candidates: list[Candidate] = []
-        self.done = 0  # scenarios every candidate has been run on
+        self.done = 0  # scenarios every candidate still in the race has been run on
+        self.left = 0
+        self.confirmed = 0
         self._seen: set[tuple[object, ...]] = set()
         self.counts = {"recovery": 0, "mitigation": 0, "prevention": 0, "rounds": 0}
 
@@ -422,24 +437,62 @@ class _Evaluation:
 
     def run(self) -> None:
         """Value the first candidate on every scenario; make mitigation and prevention
-        candidates from the failures met; value everything on common scenarios."""
+        candidates from the failures met on the selection scenarios; race them there;
+        confirm the best on the held-out scenarios (its gain there is free of the
+        selection's optimism)."""
+        first = self.candidates[0]
+        self.chosen, self.gain = first, 0.0
         if self.over_budget():
             return
-        first = self.candidates[:1]
-        revealed = self._round(first, self.samples)
-        if any(math.isinf(m) for m in first[0].makespans):
-            first[0].makespans = []  # it cannot finish somewhere: rely on the rest
-        self._make_candidates(revealed)
-        rest = self.candidates[1:]
-        for k in range(len(self.samples)):
+        n_sel = len(self.samples)
+        if self.o.holdout > 0:
+            n_sel = min(n_sel - 1, max(2, round(n_sel * (1 - self.o.holdout))))
+        revealed = self._round([first], self.samples)
+        if any(math.isinf(m) for m in first.makespans):
+            first.makespans = []  # it cannot finish somewhere: rely on the rest
+        self._make_candidates(revealed[:n_sel])
+        active = self.candidates[1:]
+        for k in range(n_sel):
             # at least two common scenarios for a paired comparison, unless out of time
-            if rest and k > 0 and (self.out_of_time() or (k >= 2 and self.over_budget())):
+            if active and k > 0 and (self.out_of_time() or (k >= 2 and self.over_budget())):
+                self.left = sum(n_sel - len(c.makespans) for c in active)
                 break
-            if rest:
-                self._round(rest, self.samples[k : k + 1])
+            if active:
+                self._round(active, self.samples[k : k + 1])
+                # racing: the budget goes to candidates that can still beat the first
+                active = [c for c in active if not worse(first, c, k + 1, self.o.race_z)]
             self.done = k + 1
-        if not first[0].makespans:
+        if not first.makespans:
             self.done = 0
+            return
+        z = self.o.confidence_z if n_sel == len(self.samples) else 0.0
+        best, gain = choose(self.candidates, self.done, z)
+        held = self.samples[n_sel:]
+        if best is first or not held:
+            self.chosen, self.gain = best, gain
+            return
+        if self.out_of_time():
+            self.left += len(held)
+            return
+        best.makespans = best.makespans[: self.done]
+        self._round([best], held)
+        self.confirmed = len(held)
+        pair = [first, best]
+        trimmed = [Candidate(c.plan, c.kind, c.makespans[-len(held) :]) for c in pair]
+        confirmed, gain = choose(trimmed, len(held), self.o.confidence_z)
+        if confirmed is trimmed[1]:
+            self.chosen, self.gain = best, gain
+
+    def expected(self) -> float:
+        """The chosen plan's sampled mean: on every scenario for the first, on the held-out
+        ones for a confirmed switch (unbiased both ways)."""
+        c = self.chosen
+        if not c.makespans:
+            return float(c.plan.makespan)
+        if c is self.candidates[0] or not self.confirmed:
+            n = len(c.makespans) if c is self.candidates[0] else self.done
+            return math.fsum(c.makespans[:n]) / n
+        return math.fsum(c.makespans[-self.confirmed :]) / self.confirmed
 
     def _round(self, cands: list[Candidate], samples: list[Scenario]) -> list[frozenset[Attempt]]:
         """Run each candidate on each sample, their recovery requests solved batch by batch."""
@@ -517,7 +570,7 @@ class _Evaluation:
             return [{"action": [list(p) for p in c.action], "expected_makespan": c.plan.makespan}]
         best: dict[tuple[tuple[str, str], ...], float] = {}
         for c in self.candidates:
-            m = c.mean(self.done)
+            m = c.mean(min(self.done, len(c.makespans)))
             best[c.action] = min(m, best.get(c.action, math.inf))
         return [
             {"action": [list(p) for p in a], "expected_makespan": m}
@@ -525,12 +578,10 @@ class _Evaluation:
         ]
 
     def unexplored(self) -> int:
-        """Candidate rollouts on common scenarios left undone."""
-        return (
-            (len(self.candidates) - 1) * (len(self.samples) - self.done)
-            if self.done
-            else (len(self.candidates) * len(self.samples))
-        )
+        """Candidate rollouts on common scenarios left undone when the budget ended."""
+        if not self.done:
+            return len(self.candidates) * len(self.samples)
+        return self.left
 
 
 def _risky(root: State) -> frozenset[Attempt]:

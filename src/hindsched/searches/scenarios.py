@@ -36,7 +36,7 @@ from hindsched.core.state import State
 from hindsched.core.trajectory import Step, Trajectory
 from hindsched.searches.planner import Plan, Request
 
-__all__ = ["Candidate", "Rollout", "choose", "rollout", "sample_scenarios", "suffix"]
+__all__ = ["Candidate", "Rollout", "choose", "rollout", "sample_scenarios", "suffix", "worse"]
 
 Rollout = Generator[Request, Plan | None, tuple[float, frozenset[Attempt]]]
 
@@ -136,6 +136,26 @@ def _realize_running(
     return max(options, key=lambda o: (o.probability, o.nominal))
 
 
+def _paired(base: Candidate, c: Candidate, n: int) -> tuple[float, float]:
+    """Mean and standard error of ``base − c`` over the first ``n`` scenarios."""
+    diffs = [b - x for b, x in zip(base.makespans[:n], c.makespans[:n], strict=True)]
+    mean = math.fsum(diffs) / n
+    if not math.isfinite(mean):
+        return mean, math.inf
+    var = math.fsum((d - mean) ** 2 for d in diffs) / (n - 1)
+    return mean, math.sqrt(var / n)
+
+
+def worse(base: Candidate, c: Candidate, n: int, z: float, min_n: int = 8) -> bool:
+    """Whether ``c`` is worse than ``base`` by more than ``z`` standard errors after ``n``
+    common scenarios (a race drops it: Maron & Moore 1997, *The racing algorithm*). Never on
+    a zero spread: the contingency that a candidate insures against may not have come yet."""
+    if n < min_n:
+        return False
+    mean, se = _paired(base, c, n)
+    return mean == -math.inf or (math.isfinite(se) and se > 0 and mean < 0 and -mean > z * se)
+
+
 def choose(candidates: Sequence[Candidate], n: int, z: float) -> tuple[Candidate, float]:
     """The candidate to follow after ``n`` common scenarios: the lowest mean among those whose
     paired improvement over the first (optimistic) candidate exceeds ``z`` standard errors;
@@ -145,11 +165,9 @@ def choose(candidates: Sequence[Candidate], n: int, z: float) -> tuple[Candidate
         return base, 0.0
     best, gain = base, 0.0
     for c in candidates[1:]:
-        diffs = [b - x for b, x in zip(base.makespans[:n], c.makespans[:n], strict=True)]
-        mean = math.fsum(diffs) / n
-        if not math.isfinite(mean) or mean <= 0:
-            continue
-        var = math.fsum((d - mean) ** 2 for d in diffs) / (n - 1)
-        if mean > z * math.sqrt(var / n) and c.mean(n) < best.mean(n):
+        if len(c.makespans) < n:
+            continue  # dropped from the race
+        mean, se = _paired(base, c, n)
+        if math.isfinite(mean) and mean > 0 and mean > z * se and c.mean(n) < best.mean(n):
             best, gain = c, mean
     return best, gain
