@@ -15,7 +15,7 @@ from hindsched.domains.incapacitated import IncapacitatedDomain
 from hindsched.searches.ho import HindsightOptimization
 from hindsched.searches.planner import Planner
 from hindsched.searches.reactive import Reactive
-from hindsched.searches.scenarios import Candidate, choose, rollout, sample_scenarios
+from hindsched.searches.scenarios import Candidate, choose, rollout, sample_scenarios, worse
 from hindsched.solvers.cpsat import CpSatSolver
 from searches.toy import Fixable, Stall, mitigation_problem, prevention_problem
 
@@ -63,6 +63,18 @@ def test_a_candidate_replaces_the_optimistic_plan_only_on_a_significant_paired_g
     assert choose([base, lucky], 4, z=1.0)[0] is base
     assert choose([base, steady], 1, z=0.0)[0] is base  # one scenario proves nothing
     assert choose([base, steady], 4, z=100.0)[0] is base
+
+
+def test_a_race_drops_only_candidates_clearly_worse_on_a_spread():
+    base = Candidate(None, "optimistic", [20.0, 30.0] * 4)  # type: ignore[arg-type]
+    costly = Candidate(None, "prevention", [31.0, 40.0] * 4)  # type: ignore[arg-type]
+    insurance = Candidate(None, "prevention", [21.0] * 8)  # type: ignore[arg-type]
+    steady_loss = Candidate(None, "mitigation", [21.0, 31.0] * 4)  # type: ignore[arg-type]
+    assert worse(base, costly, 8, z=2.0)
+    assert not worse(base, costly, 4, z=2.0)  # too few scenarios to race on
+    assert not worse(base, insurance, 8, z=2.0)  # better on average
+    # worse by 1 on every scenario: no spread, and what it insures may not have come yet
+    assert not worse(base, steady_loss, 8, z=2.0)
 
 
 def test_a_running_attempt_known_to_fail_ends_at_its_failure_time_in_mitigation():
