@@ -138,6 +138,13 @@ class HOOptions(PluginOptions):
         description="stop valuing a candidate once worse than the first by z standard errors",
     )
     sample_seed: int = Field(default=0, description="seed of the sampled scenarios")
+    revalue: Literal["deviation", "always"] = Field(
+        default="deviation",
+        description="value the candidates again only when the state leaves the chosen plan",
+    )
+    batch: int = Field(
+        default=4, ge=1, description="scenarios per batch of rollouts (budgets checked between)"
+    )
 
 
 class HindsightOptimization(Search):
@@ -157,6 +164,7 @@ class HindsightOptimization(Search):
         self._tree: PolicyTree | None = None
         self._estimates: tuple[Domain, Planner] | None = None
         self._candidates: list[Candidate] = []
+        self._expected = 0.0
         self._seed = seed
         self._decisions = 0
 
@@ -210,6 +218,9 @@ class HindsightOptimization(Search):
         began = time.perf_counter()
         planner = self._planner_for(domain, solver)
         calls0, hits0 = planner.calls, planner.hits
+        followed = self._follow(state)
+        if followed is not None:
+            return followed
         # fresh samples per decision: sampling errors do not persist along a run
         samples = sample_scenarios(
             self._seed, f"{self.options.sample_seed}/{self._decisions}", self.options.scenarios
@@ -239,7 +250,29 @@ class HindsightOptimization(Search):
             "unexplored": ev.unexplored(),
         }
         expected = ev.expected()
+        self._expected = expected
         return Decision(chosen.action, expected, stats, time.perf_counter() - began)
+
+    def _follow(self, state: State) -> Decision | None:
+        """With ``revalue: deviation``, the chosen plan's next action while the state is
+        on its course: nothing has happened that the valuation did not foresee."""
+        if self.options.revalue != "deviation" or not self._candidates:
+            return None
+        rest = suffix(self._candidates[0].plan, state)
+        if rest is None:
+            return None
+        action = rest.trajectory.steps[0].action
+        stats = {
+            "followed": True,
+            "solver_calls": 0,
+            "alternatives": [
+                {"action": [list(p) for p in action], "expected_makespan": self._expected}
+            ],
+            "budget_s": self.options.max_time_s,
+            "used_s": 0.0,
+            "unexplored": 0,
+        }
+        return Decision(action, self._expected, stats, 0.0)
 
     def _keep_optimistic(self, tree: PolicyTree, planner: Planner, best: ActionNode) -> ActionNode:
         """The optimistic plan's action unless ``best`` beats it by the switch margin."""
@@ -446,11 +479,14 @@ class _Evaluation:
             return
         n_sel = len(self.samples)
         if self.o.holdout > 0:
-            n_sel = min(n_sel - 1, max(2, round(n_sel * (1 - self.o.holdout))))
-        revealed = self._round([first], self.samples)
+            n_sel = min(n_sel - 2, max(2, round(n_sel * (1 - self.o.holdout))))
+        n_sel_planned = n_sel
+        revealed = self._chunked(first, self.samples[:n_sel])
         if any(math.isinf(m) for m in first.makespans):
             first.makespans = []  # it cannot finish somewhere: rely on the rest
-        self._make_candidates(revealed[:n_sel])
+            return
+        n_sel = len(first.makespans)
+        self._make_candidates(revealed)
         active = self.candidates[1:]
         for k in range(n_sel):
             # at least two common scenarios for a paired comparison, unless out of time
@@ -462,26 +498,38 @@ class _Evaluation:
                 # racing: the budget goes to candidates that can still beat the first
                 active = [c for c in active if not worse(first, c, k + 1, self.o.race_z)]
             self.done = k + 1
-        if not first.makespans:
-            self.done = 0
-            return
-        z = self.o.confidence_z if n_sel == len(self.samples) else 0.0
+        z = self.o.confidence_z if self.o.holdout == 0 else 0.0
         best, gain = choose(self.candidates, self.done, z)
-        held = self.samples[n_sel:]
-        if best is first or not held:
+        held = self.samples[n_sel_planned:]
+        if best is first or self.o.holdout == 0:
             self.chosen, self.gain = best, gain
-            return
-        if self.out_of_time():
-            self.left += len(held)
             return
         best.makespans = best.makespans[: self.done]
-        self._round([best], held)
-        self.confirmed = len(held)
+        first.makespans = first.makespans[: self.done]
         pair = [first, best]
-        trimmed = [Candidate(c.plan, c.kind, c.makespans[-len(held) :]) for c in pair]
-        confirmed, gain = choose(trimmed, len(held), self.o.confidence_z)
-        if confirmed is trimmed[1]:
+        confirmed = 0
+        for i in range(0, len(held), self.o.batch):
+            if (confirmed >= 2 and self.over_budget()) or self.out_of_time():
+                self.left += 2 * (len(held) - confirmed)
+                break
+            self._round(pair, held[i : i + self.o.batch])
+            confirmed = len(best.makespans) - self.done
+        self.confirmed = confirmed
+        if confirmed < 2:
+            return
+        trimmed = [Candidate(c.plan, c.kind, c.makespans[self.done :]) for c in pair]
+        winner, gain = choose(trimmed, confirmed, self.o.confidence_z)
+        if winner is trimmed[1]:
             self.chosen, self.gain = best, gain
+
+    def _chunked(self, c: Candidate, samples: list[Scenario]) -> list[frozenset[Attempt]]:
+        """``c`` on ``samples``, batch by batch while the budget lasts (two at least)."""
+        revealed: list[frozenset[Attempt]] = []
+        for i in range(0, len(samples), self.o.batch):
+            if len(revealed) >= 2 and self.over_budget():
+                break
+            revealed += self._round([c], samples[i : i + self.o.batch])
+        return revealed
 
     def expected(self) -> float:
         """The chosen plan's sampled mean: on every scenario for the first, on the held-out
@@ -489,10 +537,9 @@ class _Evaluation:
         c = self.chosen
         if not c.makespans:
             return float(c.plan.makespan)
-        if c is self.candidates[0] or not self.confirmed:
-            n = len(c.makespans) if c is self.candidates[0] else self.done
-            return math.fsum(c.makespans[:n]) / n
-        return math.fsum(c.makespans[-self.confirmed :]) / self.confirmed
+        if c is not self.candidates[0] and self.confirmed:
+            return math.fsum(c.makespans[-self.confirmed :]) / self.confirmed
+        return math.fsum(c.makespans) / len(c.makespans)
 
     def _round(self, cands: list[Candidate], samples: list[Scenario]) -> list[frozenset[Attempt]]:
         """Run each candidate on each sample, their recovery requests solved batch by batch."""
