@@ -115,7 +115,7 @@ class HOOptions(PluginOptions):
         description="root plans valued on common sampled scenarios, or by the tree (eq. 15)",
     )
     scenarios: int = Field(
-        default=32, ge=2, description="sampled scenarios every candidate root plan is run on"
+        default=64, ge=2, description="sampled scenarios every candidate root plan is run on"
     )
     confidence_z: float = Field(
         default=1.0,
