@@ -22,7 +22,10 @@ the root), and per failure set the sampled scenarios reveal, a mitigation plan
 (eq. 13) and a prevention plan (eq. 14) — and every candidate is valued on the
 same sampled scenarios with recovery plans at each deviation
 (:mod:`hindsched.searches.scenarios`); the optimistic plan is left only for a
-candidate whose paired improvement is significant.
+candidate whose paired improvement, on scenarios it was not selected on, is
+significant. The chosen plan is then followed, as reactive replanning follows its
+own, until the state leaves it (``revalue: deviation``): a failure, or a risky
+attempt that outlives its failure time, calls for a new valuation.
 """
 
 from __future__ import annotations
@@ -459,9 +462,30 @@ class _Evaluation:
         for plan, kind in rests[1:]:
             self._add(plan, kind)
 
+    def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
+        """Plans for ``requests``; under a wall-clock budget, no call outlives it by much
+        (each solver call is limited to the time left)."""
+        if self.deadline is None:
+            return self.planner.plan_many(requests)
+        limit = self.planner.time_limit_s
+        plans: list[Plan | None] = []
+        size = max(1, self.o.workers)
+        try:
+            for i in range(0, len(requests), size):
+                left = self.deadline - time.perf_counter()
+                if i > 0 and left <= 0:  # out of time: what is left is not planned
+                    plans += [None] * (len(requests) - i)
+                    break
+                left = max(0.05, left)
+                self.planner.time_limit_s = left if limit is None else min(limit, left)
+                plans += self.planner.plan_many(requests[i : i + size])
+        finally:
+            self.planner.time_limit_s = limit
+        return plans
+
     def _solve(self, requests: list[Request], kind: str) -> list[Plan | None]:
         calls = self.planner.calls
-        plans = self.planner.plan_many(requests)
+        plans = self._plan_many(requests)
         if kind == "recovery":
             self.counts[kind] += self.planner.calls - calls  # cache hits are free
         else:
@@ -604,11 +628,19 @@ class _Evaluation:
             ]
         if not requests:
             return
-        for kind in ("mitigation", "prevention"):
-            self.counts[kind] += sum(k == kind for k, _ in requests)
-        plans = self.planner.plan_many([r for _, r in requests])
-        for (kind, _), plan in zip(requests, plans, strict=True):
-            self._add(plan, kind)
+        # one batch under call budgets (identical with any workers); under a wall-clock
+        # budget, batches of workers' size, most frequent failure sets first
+        size = len(requests) if self.deadline is None else max(1, self.o.workers)
+        for i in range(0, len(requests), size):
+            if i > 0 and self.out_of_time():
+                self.left += len(requests) - i
+                break
+            chunk = requests[i : i + size]
+            for kind in ("mitigation", "prevention"):
+                self.counts[kind] += sum(k == kind for k, _ in chunk)
+            plans = self._plan_many([r for _, r in chunk])
+            for (kind, _), plan in zip(chunk, plans, strict=True):
+                self._add(plan, kind)
 
     def alternatives(self) -> list[dict[str, object]]:
         """The root actions weighed, best first, each at its best plan's sampled mean."""

@@ -13,9 +13,14 @@ plan (eq. 12) is solved from the contingency state reached and followed in turn.
 That is the rollout of a base policy (Bertsekas, Tsitsiklis & Wu 1997, *Rollout
 algorithms for combinatorial optimization*): the optimistic plan's rollout is
 reactive replanning itself, so choosing among candidates by their sampled values
-improves on it. A candidate replaces the optimistic plan only if its paired mean
-improvement exceeds ``z`` standard errors, so an action is preferred for a
-measured reason and not for the luck of a few scenarios.
+improves on it. The best candidate is picked on one half of the scenarios (where
+candidates clearly worse than the optimistic plan drop out of the race, so the
+budget goes to those that can still change the decision) and replaces the
+optimistic plan only if its paired mean improvement on the other, held-out half
+exceeds ``z`` standard errors: the estimate that decides is free of the
+selection's optimism (split-sample validation against the optimizer's curse), so
+an action is preferred for a measured reason and not for the luck of a few
+scenarios.
 
 Rollouts are generators: they yield the recovery requests they need, so the
 requests of one scenario round (every candidate on one scenario) are solved as
