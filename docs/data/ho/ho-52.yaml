@@ -1,7 +1,7 @@
 name: ho-52
 description: >
   Issue 11/13 proxy at 52 tasks: the incapacitated domain with two assemblies and
-  resets of 30-50, 5 instances (seeds 100-104) x 6 scenarios, seed 0. ho runs as an
+  resets of 30-50, 5 instances (seeds 100-104) x 4 scenarios, seed 0. ho runs as an
   anytime search with a wall-clock budget of 10 s per decision (max_time_s), so its
   makespans depend on the machine's load (2 shared cores, loaded by 7 other
   developers when measured); reactive replanning beside it.
@@ -11,7 +11,7 @@ cases:
 searches:
   - {name: reactive}
   - {name: ho, scenarios: 64, exploitation_calls: 80, max_time_s: 10}
-runs: 30
+runs: 20
 seed: 0
 proposed: ho
 executor: {name: process, workers: 2}
