@@ -5,7 +5,7 @@ cases:
   - {label: "26", domain: {name: incapacitated, assemblies: 1, seed: 100, recovery_range: [30, 50]}, instances: 5}
 searches:
   - {name: reactive}
-  - {name: ho}
+  - {name: ho, scenarios: 32}
 runs: 40
 seed: 1000
 proposed: ho
