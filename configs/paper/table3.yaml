@@ -13,18 +13,19 @@ searches:
   - {name: reactive}
   - {name: mcts, iterations: 300}
   - {name: lookahead}
-  - {name: ho, label: ho-alg2-relucb, exploration_calls: 10, exploitation_calls: 30,
-     unexplored: ignore, reuse_tree: false, min_path_prob: 0}
+  - {name: ho, label: ho-paper, exploration_calls: 10, exploitation_calls: 30,
+     value: tree, unexplored: ignore, reuse_tree: false, min_path_prob: 0,
+     ucb_relative: false}
   - {name: ho, exploration_calls: 10, exploitation_calls: 30}
 runs: 11
 scenarios: predefined
 proposed: ho
 gantt: [reactive, ho]
 paper:
-  "30": {makespan: {reactive: 368, mcts: 352, lookahead: 341, ho-alg2-relucb: 339, ho: 339},
+  "30": {makespan: {reactive: 368, mcts: 352, lookahead: 341, ho-paper: 339, ho: 339},
          improvement: {reactive: 7.9, mcts: 3.7, lookahead: 0.6}}
-  "50": {makespan: {reactive: 461, mcts: 446, lookahead: 427, ho-alg2-relucb: 394, ho: 394},
+  "50": {makespan: {reactive: 461, mcts: 446, lookahead: 427, ho-paper: 394, ho: 394},
          improvement: {reactive: 14.5, mcts: 11.7, lookahead: 4.5}}
-  "100": {makespan: {reactive: 726, mcts: 710, lookahead: 670, ho-alg2-relucb: 648, ho: 648},
+  "100": {makespan: {reactive: 726, mcts: 710, lookahead: 670, ho-paper: 648, ho: 648},
           improvement: {reactive: 12.0, mcts: 8.4, lookahead: 5.2}}
 executor: {name: process, workers: 2}

@@ -13,11 +13,15 @@ from hindsched.core.simulator import check_execution, simulate
 from hindsched.core.state import State
 from hindsched.searches.ho import HindsightOptimization
 from hindsched.searches.reactive import Reactive
+from hindsched.searches.scenarios import sample_scenarios
 from hindsched.solvers.cpsat import CpSatSolver
 from searches.toy import Fixable, Stall, mitigation_problem, prevention_problem
 
 from conftest import two_robot_problem
 from reference import optimal_makespan
+
+# enough samples (32 to select, 32 to confirm) to see a gain of 2 against a spread of 4.6
+SAMPLED = {"scenarios": 64, "exploitation_calls": 40}
 
 SEARCH_OPTIONS = {
     "ho": {"exploration_calls": 6, "exploitation_calls": 12},
@@ -40,7 +44,13 @@ def solver():
     return CpSatSolver({"workers": 1, "time_limit_s": 10})
 
 
-PAPER = {"unexplored": "ignore", "reuse_tree": False}  # Alg. 2 and eq. (15) as written
+PAPER = {  # Alg. 2 and eq. (15) as written
+    "value": "tree",
+    "unexplored": "ignore",
+    "reuse_tree": False,
+    "min_path_prob": 0.0,
+    "ucb_relative": False,
+}
 
 
 @pytest.mark.parametrize("mode", [{}, PAPER], ids=["defaults", "paper"])
@@ -48,7 +58,7 @@ def test_prevention_assigns_the_safe_agent_and_reactive_does_not(mode):
     problem, domain = prevention_problem(0.3), Stall()
     root = State.initial(problem)
     ho = HindsightOptimization(
-        {"exploration_calls": 5, "exploitation_calls": 10, "mitigation": False, **mode}
+        {"exploration_calls": 5, "exploitation_calls": 10, "mitigation": False, **(mode or SAMPLED)}
     )
     decision = ho.decide(root, domain, solver())
     assert decision.action == make_action([("X", "R2"), ("Z", "R1")])
@@ -63,7 +73,7 @@ def test_mitigation_schedules_the_risky_task_first_and_reactive_does_not(mode):
     problem, domain = mitigation_problem(0.3), Fixable()
     root = State.initial(problem)
     ho = HindsightOptimization(
-        {"exploration_calls": 5, "exploitation_calls": 10, "prevention": False, **mode}
+        {"exploration_calls": 5, "exploitation_calls": 10, "prevention": False, **(mode or SAMPLED)}
     )
     decision = ho.decide(root, domain, solver())
     assert decision.action == make_action([("tau1", "A1"), ("tau3", "A2")])
@@ -71,8 +81,14 @@ def test_mitigation_schedules_the_risky_task_first_and_reactive_does_not(mode):
     assert decision.stats["mitigation"] >= 1
     reactive = Reactive().decide(root, domain, solver())
     assert reactive.action == make_action([("tau1", "A1"), ("tau2", "A2")])
-    # the alternative HO rejected costs 20 + 10 p in expectation
-    assert sorted(decision.stats["root_costs"]) == pytest.approx([21.0, 23.0])
+    if mode:  # the tree: the alternative HO rejected costs 20 + 10 p in expectation
+        assert sorted(decision.stats["root_costs"]) == pytest.approx([21.0, 23.0])
+    else:  # sampled: 20, or 30 on the selection scenarios where tau3 fails
+        fails = [s.draw("tau3") < 0.3 for s in sample_scenarios(0, "0/0", 64)[:32]]
+        costs = [a["expected_makespan"] for a in decision.stats["alternatives"]]
+        assert costs == pytest.approx([21.0, 20 + 10 * sum(fails) / 32])
+        assert decision.stats["scenarios"] == 32 and decision.stats["confirmed_on"] == 32
+        assert decision.stats["chosen"] == "mitigation"
 
 
 def test_ho_beats_reactive_on_the_mitigation_problem_under_common_random_numbers():
@@ -86,7 +102,9 @@ def test_ho_beats_reactive_on_the_mitigation_problem_under_common_random_numbers
             simulate(problem, domain, s, solver(), Scenario(i)).makespan for i in range(8)
         ]
     assert sum(makespans["ho"]) < sum(makespans["reactive"])
-    assert all(m == 21 for m in makespans["ho"])
+    # mitigating ends at 21 whatever happens; HO mitigates unless its own samples (16)
+    # show too few failures of tau3 for a significant gain
+    assert sum(m == 21 for m in makespans["ho"]) >= 6
 
 
 @pytest.mark.parametrize("name", sorted(SEARCH_OPTIONS))
@@ -136,12 +154,12 @@ def test_ho_is_reproducible_and_workers_give_the_serial_result():
         pooled.close()
     assert serial[0].action == serial[1].action == parallel.action
     assert serial[0].expected_makespan == parallel.expected_makespan
-    assert serial[0].stats["root_costs"] == parallel.stats["root_costs"]
+    assert serial[0].stats["alternatives"] == parallel.stats["alternatives"]
 
 
 def test_a_reused_tree_carries_over_to_the_state_reached():
     problem, domain = mitigation_problem(0.3), Fixable()
-    ho = HindsightOptimization({"exploration_calls": 4, "exploitation_calls": 8})
+    ho = HindsightOptimization({"exploration_calls": 4, "exploitation_calls": 8, "value": "tree"})
     first = ho.decide(State.initial(problem), domain, solver())
     tree = ho._tree
     act = tree.root.children[first.action]
@@ -150,6 +168,6 @@ def test_a_reused_tree_carries_over_to_the_state_reached():
     assert ho._tree.root is reached  # the same node, its statistics kept
     assert second.action in reached.children
     fresh = HindsightOptimization(
-        {"exploration_calls": 4, "exploitation_calls": 8, "reuse_tree": False}
+        {"exploration_calls": 4, "exploitation_calls": 8, "reuse_tree": False, "value": "tree"}
     ).decide(reached.state, domain, solver())
     assert fresh.action == second.action

@@ -12,14 +12,14 @@ can beat on that scenario, whatever it knows: a lower bound on the expected
 makespan of every policy, and on how far any search can get ahead of reactive
 replanning.
 
-An attempt is a candidate when the scenario fails it: its own outcome is a failure
-(``incapacitated``, problem files), or it fails latently — as the domain's
-``fails_in`` says (``hindsched.core.clairvoyance`` enumerates the cases). In
+An attempt is a candidate when the scenario fails it (the domain's ``fails_in``): its
+own outcome is a failure (``incapacitated``, problem files), or it fails latently. In
 ``failure_testing`` (Sec. III-D) a failing attempt ends normally and shows at its
 covering test; knowing the draws, its rework, reassembly copy and re-test are
-anticipated after that test (the domain's ``anticipate``, the mitigation of eq. 13), or the attempt is handed to an agent whose
-draw passes (eq. 14). A reassembly copy has its own draw, so it brings its own
-candidates, like a redo.
+anticipated after that test (the domain's ``anticipate``, the mitigation of eq. 13), or
+the attempt is handed to an agent whose draw passes (eq. 14). A reassembly copy has its
+own draw, so it brings its own candidates, like a redo. The cases are enumerated by
+``hindsched.core.clairvoyance``, which the scenario searches share.
 """
 
 from __future__ import annotations
