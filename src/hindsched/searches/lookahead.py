@@ -2,7 +2,11 @@
 
 Candidate joint actions come from low-level plans: the optimistic plan's first
 action, and the first action of each plan that forbids one attempt of that
-action (another agent, or waiting). Each candidate is evaluated by the exact
+action (another agent, or waiting). Besides these, **delay candidates** hold a
+risky attempt of the optimistic action back: the action without it (its agent
+stays idle, so the task can go to a safer agent later or be done when the
+human is free) and the action with that agent on the safe ready task of most
+work remaining instead. Each candidate is evaluated by the exact
 distribution of outcome states at the next epoch and an optimistic low-level
 rollout from each of the ``max_outcomes`` most likely ones; the contingencies
 each rollout runs into (the ``rollout_contingencies`` most likely) add their
@@ -10,6 +14,11 @@ probability-weighted delay, valued by a recovery rollout from each — failures
 are sampled along the rollouts, one at a time, as in the authors' earlier
 method, but no policy is built beyond the first action. The candidate of
 lowest expected makespan is chosen.
+
+Anytime (issue 13): under ``max_time_s`` candidates are evaluated in order (the
+optimistic plan's first) until the budget runs out; stats report ``budget_s``,
+``used_s``, ``unexplored`` (candidates left) and ``alternatives`` (the evaluated
+candidates with their expected makespans, best first).
 """
 
 from __future__ import annotations
@@ -22,7 +31,7 @@ from typing import Any
 from pydantic import Field
 
 from hindsched.core.domain import Domain
-from hindsched.core.dynamics import Action, apply_action, transitions
+from hindsched.core.dynamics import Action, apply_action, make_action, transitions
 from hindsched.core.errors import InvalidActionError
 from hindsched.core.options import PluginOptions
 from hindsched.core.search import Decision, Search
@@ -30,14 +39,22 @@ from hindsched.core.solver import Solver
 from hindsched.core.state import State
 from hindsched.searches.parallel import SolvePool
 from hindsched.searches.planner import Plan, Planner, Request
+from hindsched.searches.rollout import work_remaining
 
 __all__ = ["Lookahead", "LookaheadOptions"]
 
 
 class LookaheadOptions(PluginOptions):
-    """Options of the 1-step lookahead."""
+    """Options of the 1-step lookahead. The earlier version is ``delay_candidates: 0``."""
 
-    max_candidates: int = Field(default=8, ge=1, description="joint actions evaluated")
+    max_candidates: int = Field(
+        default=8, ge=1, description="joint actions from plans (optimistic and forbidding)"
+    )
+    delay_candidates: int = Field(
+        default=4,
+        ge=0,
+        description="joint actions delaying a risky attempt of the optimistic action (0: none)",
+    )
     max_outcomes: int = Field(
         default=8, ge=1, description="most likely outcome states rolled out per candidate"
     )
@@ -49,6 +66,11 @@ class LookaheadOptions(PluginOptions):
     )
     time_limit_s: float | None = Field(
         default=None, gt=0, description="solver time limit per call (default: the solver's)"
+    )
+    max_time_s: float | None = Field(
+        default=None,
+        gt=0,
+        description="wall-time budget per decision: candidates left unevaluated when it ends",
     )
     workers: int = Field(default=1, ge=1, description="processes for independent solver calls")
 
@@ -74,6 +96,8 @@ class Lookahead(Search):
 
     def decide(self, state: State, domain: Domain, solver: Solver) -> Decision:
         began = time.perf_counter()
+        budget = self.options.max_time_s
+        deadline = None if budget is None else began + budget
         planner = self._planner_for(domain, solver)
         calls0, hits0 = planner.calls, planner.hits
         candidates = self._candidates(state, planner)
@@ -81,18 +105,28 @@ class Lookahead(Search):
             raise InvalidActionError(
                 f"search lookahead: solver {solver.name} found no schedule at t={state.time}"
             )
-        scored = [
-            (self._evaluate(state, action, planner, plan), action)
-            for action, plan in candidates.items()
-        ]
-        value, action = min(scored, key=lambda x: (x[0], x[1]))
+        scored: list[tuple[float, Action]] = []
+        for action, plan in candidates.items():  # the optimistic plan's action first
+            scored.append((self._evaluate(state, action, planner, plan), action))
+            if deadline is not None and time.perf_counter() > deadline:
+                break
+        scored.sort(key=lambda x: (x[0], x[1]))
+        value, action = scored[0]
+        used = time.perf_counter() - began
         stats = {
             "candidates": len(candidates),
             "solver_calls": planner.calls - calls0,
             "cache_hits": planner.hits - hits0,
-            "values": sorted(round(v, 3) for v, _ in scored),
+            "values": [round(v, 3) for v, _ in scored],
+            "budget_s": budget,
+            "used_s": round(used, 6),
+            "unexplored": len(candidates) - len(scored),
+            "alternatives": [
+                {"action": [list(p) for p in a], "expected_makespan": round(v, 3)}
+                for v, a in scored
+            ],
         }
-        return Decision(action, value, stats, time.perf_counter() - began)
+        return Decision(action, value, stats, used)
 
     def _planner_for(self, domain: Domain, solver: Solver) -> Planner:
         p = self._planner
@@ -101,7 +135,8 @@ class Lookahead(Search):
         return self._planner  # type: ignore[return-value]
 
     def _candidates(self, state: State, planner: Planner) -> dict[Action, Plan]:
-        """First actions of the optimistic plan and of plans forbidding one of its moves."""
+        """First actions of the optimistic plan, of plans forbidding one of its moves, and
+        of delays of its risky attempts (each with the plan that warm-starts its rollouts)."""
         base = planner.plan(state)
         if base is None:
             return {}
@@ -115,6 +150,13 @@ class Lookahead(Search):
                 break
             if plan is not None and plan.trajectory.steps:
                 found.setdefault(plan.trajectory.actions[0], plan)
+        delays = 0
+        for action in _delays(state, planner.domain, first):
+            if delays >= self.options.delay_candidates:
+                break
+            if action not in found:
+                found[action] = base
+                delays += 1
         return found
 
     def _evaluate(self, state: State, action: Action, planner: Planner, plan: Plan) -> float:
@@ -158,3 +200,38 @@ class Lookahead(Search):
             for tr, p in zip(branches, plans, strict=True)
             if p is not None
         )
+
+
+def _risky(state: State, domain: Domain, task: str, agent: str) -> bool:
+    return any(not o.nominal and o.probability > 0 for o in domain.outcomes(state, task, agent))
+
+
+def _delays(state: State, domain: Domain, first: Action) -> list[Action]:
+    """Per risky attempt of ``first`` (most work remaining first): ``first`` without it,
+    then with its agent on the safe ready task of most work remaining that ``first``
+    leaves. Actions that would leave the cell with nothing under way are skipped."""
+    problem = state.problem
+    used = {t for t, _ in first}
+    risky = sorted(
+        ((t, a) for t, a in first if _risky(state, domain, t, a)),
+        key=lambda p: (-work_remaining(state, p[0]), p),
+    )
+    found: list[Action] = []
+    for pair in risky:
+        rest = [p for p in first if p != pair]
+        _, agent = pair
+        safe = sorted(
+            (
+                t
+                for t in state.ready
+                if t not in used
+                and agent in problem.task(t).durations
+                and not _risky(state, domain, t, agent)
+            ),
+            key=lambda t: (-work_remaining(state, t), t),
+        )
+        options = [make_action(rest)]
+        if safe:
+            options.append(make_action([*rest, (safe[0], agent)]))
+        found += [a for a in options if a or state.running]
+    return found

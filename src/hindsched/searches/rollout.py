@@ -2,12 +2,27 @@
 
 Outcomes are sampled from the domain's transition function with the search's
 own random generator (a search never sees the simulator's scenario).
+
+Policies:
+
+- ``dispatch``: most work remaining first, each task to the idle agent that does
+  it fastest (nominal durations) — blind to failures;
+- ``safe``: failure-aware earliest expected finish. An attempt's expected cost is
+  its outcomes' mean duration plus, for each contingency outcome, its
+  probability times the fastest work of the tasks the contingency function F
+  adds (a recovery and a redo, say). A task goes to the agent of earliest
+  expected finish; when that agent is busy the task waits for it, so a rollout
+  can route a risky task to a safe agent (prevention) or delay it (the dispatching
+  analogue of the expected-duration rules of stochastic scheduling, e.g.
+  Pinedo, *Scheduling*, ch. 9-10);
+- ``random``: each idle agent takes a random ready task it can do.
 """
 
 from __future__ import annotations
 
+import math
 import random
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 
 from hindsched.core.domain import Domain, Outcome
 from hindsched.core.dynamics import (
@@ -17,11 +32,20 @@ from hindsched.core.dynamics import (
     make_action,
     possible_outcomes,
 )
-from hindsched.core.state import State
+from hindsched.core.state import AgentStatus, State
 
-__all__ = ["ROLLOUT_POLICIES", "greedy_action", "random_action", "rollout", "sample_outcome"]
+__all__ = [
+    "ROLLOUT_POLICIES",
+    "expected_cost",
+    "greedy_action",
+    "random_action",
+    "rollout",
+    "safe_action",
+    "sample_outcome",
+    "work_remaining",
+]
 
-ROLLOUT_POLICIES = ("dispatch", "random")
+ROLLOUT_POLICIES = ("safe", "dispatch", "random")
 
 
 def sample_outcome(
@@ -43,16 +67,21 @@ def _draw(options: Sequence[Outcome], rng: random.Random) -> Outcome:
     return options[-1]
 
 
-def greedy_action(state: State, taken: Sequence[tuple[str, str]] = ()) -> Action:
-    """Most work remaining first, each to the idle agent that does it fastest."""
+def greedy_action(
+    state: State, taken: Sequence[tuple[str, str]] = (), waiting: Collection[str] = ()
+) -> Action:
+    """Most work remaining first, each to the idle agent that does it fastest; agents in
+    ``waiting`` start nothing now."""
     problem = state.problem
-    busy = {a for _, a in taken}
+    busy = {a for _, a in taken} | set(waiting)
     used = {t for t, _ in taken}
     idle = [a for a in state.idle_agents if a not in busy]
     chosen = list(taken)
     for task in sorted(
         (t for t in state.ready if t not in used), key=lambda t: (-_tail(state, t), t)
     ):
+        if not idle:
+            break
         durations = problem.task(task).durations
         options = [a for a in idle if a in durations]
         if not options:
@@ -60,17 +89,18 @@ def greedy_action(state: State, taken: Sequence[tuple[str, str]] = ()) -> Action
         agent = min(options, key=lambda a: (durations[a], a))
         chosen.append((task, agent))
         idle.remove(agent)
-        if not idle:
-            break
     return make_action(chosen)
 
 
 def random_action(
-    state: State, rng: random.Random, taken: Sequence[tuple[str, str]] = ()
+    state: State,
+    rng: random.Random,
+    taken: Sequence[tuple[str, str]] = (),
+    waiting: Collection[str] = (),
 ) -> Action:
     """Each remaining idle agent takes a random ready task it can do (if any is left)."""
     problem = state.problem
-    busy = {a for _, a in taken}
+    busy = {a for _, a in taken} | set(waiting)
     left = [t for t in state.ready if t not in {t for t, _ in taken}]
     chosen = list(taken)
     agents = [a for a in state.idle_agents if a not in busy]
@@ -84,8 +114,100 @@ def random_action(
     return make_action(chosen)
 
 
-def _tail(state: State, task: str) -> int:
+def expected_cost(state: State, domain: Domain, task: str, agent: str) -> float:
+    """Expected time ``agent`` spends on ``task`` with what its contingencies add: mean
+    outcome duration plus, per contingency outcome, its probability times the fastest work
+    of the tasks F adds. Cached per (problem, task, agent): outcomes are taken to depend
+    on the problem only, which holds for the built-in domains (a heuristic anyway)."""
+    key = (state.problem, task, agent)
+    cached = _COSTS.get(key)
+    if cached is not None:
+        return cached
+    cost = 0.0
+    for o in domain.outcomes(state, task, agent):
+        cost += o.probability * o.duration
+        if not o.nominal and o.probability > 0:
+            cost += o.probability * _added_work(state, domain, task, agent, o)
+    if len(_COSTS) > 200_000:
+        _COSTS.clear()
+    _COSTS[key] = cost
+    return cost
+
+
+_COSTS: dict[tuple[object, str, str], float] = {}
+
+
+def _added_work(state: State, domain: Domain, task: str, agent: str, outcome: Outcome) -> float:
+    grown = domain.contingency(state, task, agent, outcome)
+    old = state.problem.task_index
+    return float(sum(min(t.durations.values()) for t in grown.tasks if t.id not in old))
+
+
+def safe_action(
+    state: State,
+    domain: Domain,
+    taken: Sequence[tuple[str, str]] = (),
+    waiting: Collection[str] = (),
+) -> Action:
+    """Failure-aware earliest expected finish (see the module docstring): tasks by most
+    work remaining; each goes to the agent whose expected finish is earliest, and waits
+    when that agent is busy (its time is then reserved for the task)."""
+    problem, now = state.problem, state.time
+    free = _free_times(state, domain, taken, waiting)
+    assignable = {a for a in state.idle_agents if a not in free}
+    for a in assignable:
+        free[a] = now
+    chosen = list(taken)
+    used = {t for t, _ in taken}
+    for task in sorted(
+        (t for t in state.ready if t not in used), key=lambda t: (-_tail(state, t), t)
+    ):
+        best, finish = None, math.inf
+        for a in problem.task(task).durations:
+            start = free.get(a)
+            if start is None:
+                continue
+            f = start + expected_cost(state, domain, task, a)
+            if f < finish - 1e-9 or (abs(f - finish) <= 1e-9 and a in assignable):
+                best, finish = a, f
+        if best is None:
+            continue
+        if best in assignable:
+            chosen.append((task, best))
+            assignable.discard(best)
+        free[best] = finish  # a busy agent's time is reserved for the task
+    if not chosen and not state.running:  # waiting for nobody would stall the cell
+        return greedy_action(state, taken, waiting)
+    return make_action(chosen)
+
+
+def _free_times(
+    state: State, domain: Domain, taken: Sequence[tuple[str, str]], waiting: Collection[str]
+) -> dict[str, float]:
+    """When agents that cannot start now are expected to be free: busy ones after their
+    running task's expected cost (at least one step ahead), waiting ones one step ahead.
+    Unavailable agents are left out (their release time is unknown)."""
+    now = state.time
+    free: dict[str, float] = {}
+    for task, agent, start in state.running:
+        free[agent] = max(now + 1.0, start + expected_cost(state, domain, task, agent))
+    for task, agent in taken:
+        free[agent] = now + expected_cost(state, domain, task, agent)
+    for agent in waiting:
+        if state.agent_status(agent) is AgentStatus.IDLE and agent not in free:
+            free[agent] = now + 1.0
+    for agent in state.problem.agent_index:
+        if state.agent_status(agent) is AgentStatus.UNAVAILABLE:
+            free.pop(agent, None)
+    return free
+
+
+def work_remaining(state: State, task: str) -> int:
     """Fastest work of the task and everything after it along one chain (cached per problem)."""
+    return _tail(state, task)
+
+
+def _tail(state: State, task: str) -> int:
     cache = _TAILS.get(id(state.problem))
     if cache is None or cache[0] is not state.problem:
         cache = (state.problem, _tails(state))
@@ -120,27 +242,49 @@ def rollout(
     policy: str = "dispatch",
     first: Sequence[tuple[str, str]] = (),
     planned: dict[str, Outcome] | None = None,
+    waiting: Collection[str] = (),
 ) -> int:
     """Simulate from ``state`` to the goal; return the makespan. ``first`` are assignments
-    already chosen at this epoch; ``planned`` the outcomes of tasks already running."""
+    already chosen at this epoch and ``waiting`` the agents that chose to start nothing at
+    it; ``planned`` the outcomes of tasks already running."""
     planned = dict(planned or {})
-    taken = list(first)
+    taken, idle_now = list(first), set(waiting)
     for _ in range(100_000):
         if state.is_goal:
             return state.time
-        action = (
-            greedy_action(state, taken)
-            if policy == "dispatch"
-            else random_action(state, rng, taken)
-        )
-        taken = []
+        action = _policy_action(state, domain, rng, policy, taken, idle_now)
+        taken, idle_now = [], set()
         state = apply_action(state, action, check=False)
         for task, agent in action:
             planned[task] = sample_outcome(domain, state, task, agent, rng)
         for task, agent, start in state.running:
             if task not in planned:  # under way before the rollout: what can still happen
                 planned[task] = _draw(possible_outcomes(state, domain, task, agent, start), rng)
+        if not state.running:  # everyone chose to wait with nothing under way
+            state = apply_action(state, greedy_action(state), check=False)
+            for task, agent in _unplanned(state, planned):
+                planned[task] = sample_outcome(domain, state, task, agent, rng)
         state, events = advance(state, domain, planned)
         for e in events:
             planned.pop(e.task, None)
     raise RuntimeError("rollout did not reach the goal")
+
+
+def _unplanned(state: State, planned: dict[str, Outcome]) -> list[tuple[str, str]]:
+    """Running tasks without a planned outcome yet."""
+    return [(t, a) for t, a, _ in state.running if t not in planned]
+
+
+def _policy_action(
+    state: State,
+    domain: Domain,
+    rng: random.Random,
+    policy: str,
+    taken: Sequence[tuple[str, str]],
+    waiting: Collection[str],
+) -> Action:
+    if policy == "safe":
+        return safe_action(state, domain, taken, waiting)
+    if policy == "random":
+        return random_action(state, rng, taken, waiting)
+    return greedy_action(state, taken, waiting)
