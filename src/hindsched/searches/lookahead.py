@@ -203,6 +203,10 @@ class Lookahead(Search):
 
 
 def _risky(state: State, domain: Domain, task: str, agent: str) -> bool:
+    """Whether the attempt can fail: visibly (a contingency outcome) or latently (a failure
+    probability revealed later, e.g. by a test)."""
+    if state.problem.task(task).failure_prob(agent) > 0:
+        return True
     return any(not o.nominal and o.probability > 0 for o in domain.outcomes(state, task, agent))
 
 

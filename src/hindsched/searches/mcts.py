@@ -155,6 +155,7 @@ class MCTS(Search):
     def reset(self, seed: int = 0) -> None:
         self._rng = random.Random(self.options.seed * 1_000_003 + seed)
         self._last: tuple[Domain, _Node] | None = None  # the chance node of the last action
+        self._costs: dict = {}  # the safe rollout's expected costs, per run
 
     def decide(self, state: State, domain: Domain, solver: Solver) -> Decision:
         began = time.perf_counter()
@@ -270,6 +271,7 @@ class MCTS(Search):
                 self.options.rollout,
                 first=node.assigned,
                 waiting=node.waited,
+                cache=self._costs,
             )
         )
 

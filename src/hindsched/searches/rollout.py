@@ -114,27 +114,35 @@ def random_action(
     return make_action(chosen)
 
 
-def expected_cost(state: State, domain: Domain, task: str, agent: str) -> float:
+def expected_cost(
+    state: State, domain: Domain, task: str, agent: str, cache: dict | None = None
+) -> float:
     """Expected time ``agent`` spends on ``task`` with what its contingencies add: mean
     outcome duration plus, per contingency outcome, its probability times the fastest work
-    of the tasks F adds. Cached per (problem, task, agent): outcomes are taken to depend
-    on the problem only, which holds for the built-in domains (a heuristic anyway)."""
+    of the tasks F adds. A latent risk (a failure probability the attempt's own outcomes do
+    not show, revealed later, e.g. by a test) adds its probability times the duration, a
+    redo's worth. ``cache`` (owned by the caller, cleared per run so results do not depend
+    on earlier runs) keeps costs per (problem, task, agent): a heuristic, exact when the
+    outcomes depend on the problem only, as in the incapacitated domain."""
     key = (state.problem, task, agent)
-    cached = _COSTS.get(key)
-    if cached is not None:
-        return cached
-    cost = 0.0
+    if cache is not None:
+        cached = cache.get(key)
+        if cached is not None:
+            return cached
+    cost, shown = 0.0, False
     for o in domain.outcomes(state, task, agent):
         cost += o.probability * o.duration
         if not o.nominal and o.probability > 0:
+            shown = True
             cost += o.probability * _added_work(state, domain, task, agent, o)
-    if len(_COSTS) > 200_000:
-        _COSTS.clear()
-    _COSTS[key] = cost
+    if not shown:
+        t = state.problem.task(task)
+        cost += t.failure_prob(agent) * t.durations[agent]
+    if cache is not None:
+        if len(cache) > 200_000:
+            cache.clear()
+        cache[key] = cost
     return cost
-
-
-_COSTS: dict[tuple[object, str, str], float] = {}
 
 
 def _added_work(state: State, domain: Domain, task: str, agent: str, outcome: Outcome) -> float:
@@ -148,12 +156,13 @@ def safe_action(
     domain: Domain,
     taken: Sequence[tuple[str, str]] = (),
     waiting: Collection[str] = (),
+    cache: dict | None = None,
 ) -> Action:
     """Failure-aware earliest expected finish (see the module docstring): tasks by most
     work remaining; each goes to the agent whose expected finish is earliest, and waits
     when that agent is busy (its time is then reserved for the task)."""
     problem, now = state.problem, state.time
-    free = _free_times(state, domain, taken, waiting)
+    free = _free_times(state, domain, taken, waiting, cache)
     assignable = {a for a in state.idle_agents if a not in free}
     for a in assignable:
         free[a] = now
@@ -167,7 +176,7 @@ def safe_action(
             start = free.get(a)
             if start is None:
                 continue
-            f = start + expected_cost(state, domain, task, a)
+            f = start + expected_cost(state, domain, task, a, cache)
             if f < finish - 1e-9 or (abs(f - finish) <= 1e-9 and a in assignable):
                 best, finish = a, f
         if best is None:
@@ -182,7 +191,11 @@ def safe_action(
 
 
 def _free_times(
-    state: State, domain: Domain, taken: Sequence[tuple[str, str]], waiting: Collection[str]
+    state: State,
+    domain: Domain,
+    taken: Sequence[tuple[str, str]],
+    waiting: Collection[str],
+    cache: dict | None,
 ) -> dict[str, float]:
     """When agents that cannot start now are expected to be free: busy ones after their
     running task's expected cost (at least one step ahead), waiting ones one step ahead.
@@ -190,9 +203,9 @@ def _free_times(
     now = state.time
     free: dict[str, float] = {}
     for task, agent, start in state.running:
-        free[agent] = max(now + 1.0, start + expected_cost(state, domain, task, agent))
+        free[agent] = max(now + 1.0, start + expected_cost(state, domain, task, agent, cache))
     for task, agent in taken:
-        free[agent] = now + expected_cost(state, domain, task, agent)
+        free[agent] = now + expected_cost(state, domain, task, agent, cache)
     for agent in waiting:
         if state.agent_status(agent) is AgentStatus.IDLE and agent not in free:
             free[agent] = now + 1.0
@@ -243,16 +256,18 @@ def rollout(
     first: Sequence[tuple[str, str]] = (),
     planned: dict[str, Outcome] | None = None,
     waiting: Collection[str] = (),
+    cache: dict | None = None,
 ) -> int:
     """Simulate from ``state`` to the goal; return the makespan. ``first`` are assignments
     already chosen at this epoch and ``waiting`` the agents that chose to start nothing at
-    it; ``planned`` the outcomes of tasks already running."""
+    it; ``planned`` the outcomes of tasks already running; ``cache`` the ``safe`` policy's
+    expected costs (see :func:`expected_cost`)."""
     planned = dict(planned or {})
     taken, idle_now = list(first), set(waiting)
     for _ in range(100_000):
         if state.is_goal:
             return state.time
-        action = _policy_action(state, domain, rng, policy, taken, idle_now)
+        action = _policy_action(state, domain, rng, policy, taken, idle_now, cache)
         taken, idle_now = [], set()
         state = apply_action(state, action, check=False)
         for task, agent in action:
@@ -282,9 +297,10 @@ def _policy_action(
     policy: str,
     taken: Sequence[tuple[str, str]],
     waiting: Collection[str],
+    cache: dict | None,
 ) -> Action:
     if policy == "safe":
-        return safe_action(state, domain, taken, waiting)
+        return safe_action(state, domain, taken, waiting, cache)
     if policy == "random":
         return random_action(state, rng, taken, waiting)
     return greedy_action(state, taken, waiting)
