@@ -184,3 +184,15 @@ def test_lookahead_executions_are_valid():
     for seed in range(3):
         result = simulate(problem, domain, Lookahead(), solver(), Scenario(seed))
         assert check_execution(result) == []
+
+
+def test_mcts_runs_are_reproducible_whatever_ran_before():
+    problem, domain = prevention_problem(0.4), SafeRedoStall()
+    mcts = MCTS({"iterations": 60})
+    first = [simulate(problem, domain, mcts, None, Scenario(s)) for s in range(3)]
+    again = {
+        s: simulate(problem, domain, MCTS({"iterations": 60}), None, Scenario(s)) for s in (2, 1, 0)
+    }
+    for s, r in enumerate(first):
+        assert r.schedule == again[s].schedule
+        assert [d["alternatives"] for d in r.stats] == [d["alternatives"] for d in again[s].stats]
