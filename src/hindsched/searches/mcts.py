@@ -7,7 +7,7 @@ branches over at most |ready tasks| + 1 choices instead of their product.
 Waiting is a real choice: the rollout below it keeps that agent idle for the
 epoch, so delaying a risky task is valued. After the last agent, a chance node
 samples the next epoch from the exact transition distribution. Leaves are
-valued by a rollout to the goal (``rollouts.py``: failure-aware dispatching by
+valued by a rollout to the goal (``rollout.py``: failure-aware dispatching by
 default, which may route a risky task to a safe agent), and children are picked
 by a lower confidence bound (makespan is minimised): UCB1 (Auer, Cesa-Bianchi &
 Fischer 2002; UCT, Kocsis & Szepesvari 2006),

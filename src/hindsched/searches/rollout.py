@@ -14,7 +14,7 @@ Policies:
   expected finish; when that agent is busy the task waits for it, so a rollout
   can route a risky task to a safe agent (prevention) or delay it (the dispatching
   analogue of the expected-duration rules of stochastic scheduling, e.g.
-  Pinedo, *Scheduling*, ch. 9-10);
+  Pinedo, *Scheduling: Theory, Algorithms, and Systems*, Part II);
 - ``random``: each idle agent takes a random ready task it can do.
 """
 
