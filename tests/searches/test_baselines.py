@@ -196,3 +196,17 @@ def test_mcts_runs_are_reproducible_whatever_ran_before():
     for s, r in enumerate(first):
         assert r.schedule == again[s].schedule
         assert [d["alternatives"] for d in r.stats] == [d["alternatives"] for d in again[s].stats]
+
+
+def test_delays_leave_the_risky_agent_idle_or_give_it_a_safe_task():
+    from hindsched.core.htn import Leaf, Par
+    from hindsched.core.model import Task
+    from hindsched.searches.lookahead import _delays
+
+    base = prevention_problem(0.3)
+    tasks = (*base.tasks, Task("W", {"R1": 3}), Task("V", {"R1": 2, "R2": 2}, failure={"R1": 0.5}))
+    problem = base.replace(tasks=tasks, htn=Par(tuple(Leaf(t.id) for t in tasks)))
+    state = State.initial(problem)
+    delays = _delays(state, SafeRedoStall(), OPTIMISTIC)
+    # X on R1 is risky: R1 idle, or on W (safe; V is risky for R1); Z on R2 is safe
+    assert delays == [make_action([("Z", "R2")]), make_action([("W", "R1"), ("Z", "R2")])]
