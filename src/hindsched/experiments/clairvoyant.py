@@ -45,6 +45,7 @@ __all__ = [
     "clairvoyant_cases",
 ]
 
+
 @dataclass(frozen=True)
 class ClairvoyantBound:
     """The clairvoyant optimum of one scenario.
