@@ -20,7 +20,7 @@ from hindsched.core.errors import (
     SolverUnavailableError,
 )
 from hindsched.core.hookspecs import hookimpl
-from hindsched.core.htn import Leaf, Node, Par, Seq
+from hindsched.core.htn import Leaf, Node, Par, Seq, replace_leaf
 from hindsched.core.model import Agent, Problem, Task
 from hindsched.core.options import PluginOptions
 from hindsched.core.plugins import get_plugin, registry
@@ -30,6 +30,18 @@ from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.solver import Solver, SolverOptions
 from hindsched.core.state import SUCCESS, AgentStatus, Phase, State, TaskState
 from hindsched.core.trajectory import Step, Trajectory, extract_trajectory
+from hindsched.domains.assembly import (
+    AssemblyTemplate,
+    TemplateOptions,
+    TemplateTask,
+    build_template,
+    human_duration,
+    pick_positions,
+    problem_name,
+    round_half_up,
+    stage_rng,
+)
+from hindsched.domains.scenarios import evaluation_scenarios, random_scenarios
 
 __version__ = "0.1.0"
 
@@ -39,6 +51,7 @@ __all__ = [
     "Action",
     "Agent",
     "AgentStatus",
+    "AssemblyTemplate",
     "Assignment",
     "Attempt",
     "ConfigError",
@@ -68,18 +81,29 @@ __all__ = [
     "Step",
     "Task",
     "TaskState",
+    "TemplateOptions",
+    "TemplateTask",
     "Trajectory",
     "Transition",
     "__version__",
     "apply_action",
+    "build_template",
     "check_schedule",
     "determinize",
+    "evaluation_scenarios",
     "extract_trajectory",
     "get_plugin",
     "hookimpl",
+    "human_duration",
     "make_action",
+    "pick_positions",
+    "problem_name",
+    "random_scenarios",
     "read_problem",
     "registry",
+    "replace_leaf",
+    "round_half_up",
+    "stage_rng",
     "transitions",
     "write_problem",
 ]
