@@ -264,3 +264,28 @@ def test_the_study_config_is_valid_and_runs_one_case_quickly(tmp_path):
     r = cli("experiment", str(HERE / "configs" / "smoke.yaml"), "--output", str(tmp_path / "e"))
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "e" / "summary.md").exists()
+
+
+def test_plan_answers_for_a_cell_where_an_insertion_has_failed(tmp_path):
+    d = ImagingDomain({**SMALL, "seed": 1})
+    problem = d.generate()
+    t = next(t for t in insertions(problem) if problem.predecessors[t.id] == ())
+    ((robot, _),) = t.failure.items()
+    end = d.failure_duration(t.durations[robot])
+    state = tmp_path / "now.yaml"
+    state.write_text(
+        f"time: {end}\ndone:\n  - {{task: {t.id}, agent: {robot}, start: 0, end: {end}, "
+        "outcome: failure}\n"
+    )
+    config = tmp_path / "run.yaml"
+    options = ", ".join(f"{k}: {v}" for k, v in {**SMALL, "seed": 1}.items())
+    config.write_text(
+        f"domain: {{name: imaging, {options}}}\nsolver: {{name: dispatch}}\n"
+        "searches: [{name: reactive}]\n"
+    )
+    r = cli("plan", str(config), "--state", str(state))
+    assert r.returncode == 0, r.stderr
+    assert f"{t.id}/image" in r.stdout
+    plan = json.loads(r.stdout)
+    assert robot not in plan["idle_agents"], "the robot waits for the image"
+    assert robot not in {a["agent"] for a in plan["searches"]["reactive"]["action"]}
