@@ -1,7 +1,7 @@
 name: imaging-smoke
 description: >
-  Seconds, for CI: the small imaging cell, reactive replanning and a tiny HO budget,
-  two predefined scenarios' worth of random runs, dispatching as the low level.
+  Seconds, for CI: the small imaging cell (34 tasks), reactive replanning and a tiny
+  HO budget on two random scenarios, dispatching as the low level.
 solver: {name: dispatch}
 cases:
   - {label: small, domain: {name: imaging, assemblies: 2, subassembly_tasks: 3, external_tasks: 2,
