@@ -263,7 +263,25 @@ def test_bad_domain_options_on_the_command_line_exit_2_in_one_line(tmp_path):
 def test_the_study_config_is_valid_and_runs_one_case_quickly(tmp_path):
     r = cli("experiment", str(HERE / "configs" / "smoke.yaml"), "--output", str(tmp_path / "e"))
     assert r.returncode == 0, r.stderr
-    assert (tmp_path / "e" / "summary.md").exists()
+    summary = (tmp_path / "e" / "summary.md").read_text()
+    assert "Room above reactive" in summary  # room accounting covers the plugin's domain
+    bounds = [json.loads(x) for x in (tmp_path / "e" / "bounds.jsonl").read_text().splitlines()]
+    runs = [json.loads(x) for x in (tmp_path / "e" / "runs.jsonl").read_text().splitlines()]
+    assert len(bounds) == 2 and all(b["status"] == "ok" for b in bounds)
+    for r in runs:  # no policy beats the clairvoyant bound of its scenario
+        (b,) = [b for b in bounds if b["run"] == r["run"]]
+        assert r["makespan"] >= b["bound"]
+
+
+def test_assess_gives_the_room_of_the_imaging_cell(tmp_path):
+    out = tmp_path / "assess.json"
+    config = HERE / "configs" / "example.yaml"
+    r = cli("assess", str(config), "--scenarios", "2", "--workers", "1", "--output", str(out))
+    assert r.returncode == 0, r.stderr
+    data = json.loads(out.read_text())
+    assert data["scenarios"] == 2
+    assert data["bound"]["mean"] <= data["reactive"]["mean"]
+    assert data["failure_free"] <= data["bound"]["mean"]
 
 
 def test_plan_answers_for_a_cell_where_an_insertion_has_failed(tmp_path):
