@@ -119,3 +119,39 @@ def blocked_problems(draw: st.DrawFn, max_tasks: int = 6, max_agents: int = 3):
         a, u = draw(st.lists(st.integers(0, len(p.tasks) - 1), min_size=2, max_size=2, unique=True))
         blocks.append((draw(st.integers(0, len(p.agents) - 1)), a, u))
     return replace(p, blocks=tuple(blocks))
+
+
+def mitigation_problem(assemblies: int = 2, seed: int = 100, failing: int = 2) -> SchedulingProblem:
+    """An incapacitated-robot mitigation problem (eq. 13): ``failing`` seeded failable
+    attempts fail, so each robot is blocked from the end of its failing attempt until
+    the human's reset ends; 56 tasks at two assemblies, large enough for the LNS."""
+    import random
+
+    from hindsched.core.plugins import get_plugin
+    from hindsched.core.scheduling import determinize
+    from hindsched.core.state import State
+
+    domain = get_plugin("domain", "incapacitated")({"assemblies": assemblies, "seed": seed})
+    cell = domain.generate()
+    attempts = sorted((t.id, a) for t in cell.tasks for a in t.failure)
+    chosen = random.Random(seed).sample(attempts, failing)
+    problem = determinize(State.initial(cell), domain, failing=chosen)
+    assert len(problem.blocks) == failing
+    return problem
+
+
+def released(problem: SchedulingProblem) -> SchedulingProblem:
+    """``problem`` once its failing attempts are over: each block (k, a, u) becomes the
+    release (k, u) and task a is gone (the robot waits for its reset from time 0)."""
+    gone = {a for _, a, _ in problem.blocks}
+    keep = [i for i in range(len(problem.tasks)) if i not in gone]
+    at = {i: n for n, i in enumerate(keep)}
+    return SchedulingProblem(
+        agents=problem.agents,
+        tasks=tuple(problem.tasks[i] for i in keep),
+        modes=tuple(problem.modes[i] for i in keep),
+        precedence=tuple((at[i], at[j]) for i, j in problem.precedence if i in at and j in at),
+        running=tuple(at[i] for i in problem.running if i in at),
+        releases=tuple((k, at[u]) for k, _, u in problem.blocks),
+        name=problem.name,
+    )

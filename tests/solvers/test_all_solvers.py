@@ -27,7 +27,14 @@ from hindsched.core.solver import Solver
 from hindsched.core.state import SUCCESS, State
 from hindsched.domains.fjs import read_fjs
 from hindsched.solvers.dispatch import dispatch_schedule
-from solvers.cases import blocked_problems, htn_problems, known_optimum, scheduling_problems
+from solvers.cases import (
+    blocked_problems,
+    htn_problems,
+    known_optimum,
+    mitigation_problem,
+    released,
+    scheduling_problems,
+)
 
 from conftest import FJSP_DIR, SOLVER_TEST_OPTIONS, assert_valid, solver_names
 from reference import optimal_makespan
@@ -235,6 +242,34 @@ def test_blocks_are_honoured(solver, solver_name):
     if solver_name in EXACT:
         given = dispatch_schedule(BLOCKED)
         assert result.makespan == _brute_force_makespan(BLOCKED, given.makespan)
+
+
+LNS_OPTIONS = {"cpsat": {"max_deterministic_time": 0.3, "lns_min_tasks": 1, "lns_probe": 0.05}}
+"""cpsat at a work limit whose probe leaves the 54-56-task problems below to the LNS."""
+
+
+@pytest.fixture(scope="module")
+def large_blocked() -> dict[str, SchedulingProblem]:
+    blocked = mitigation_problem(seed=102)  # two blocks on one robot
+    return {"blocks": blocked, "releases": released(blocked)}
+
+
+@pytest.mark.parametrize("kind", ["blocks", "releases"])
+def test_large_blocked_and_released_problems(solver_name, kind, large_blocked):
+    # mitigation problems at the size where cpsat hands over to its LNS: every solver's
+    # schedule keeps the blocks (releases), none beats a proven bound, and the LNS path
+    # does at least as well as the dispatching rule it may start from
+    problem = large_blocked[kind]
+    bound = make("cpsat", max_deterministic_time=0.5, lns=False).solve(problem).lower_bound
+    options = {"time_limit_s": 5.0, **LNS_OPTIONS.get(solver_name, {})}
+    result = make(solver_name, **options).solve(problem)
+    if not result.has_solution:
+        assert solver_name not in ("cpsat", "dispatch") and result.status is Status.UNKNOWN
+        return
+    assert_valid(problem, result)
+    assert result.makespan >= bound
+    if solver_name == "cpsat":
+        assert result.makespan <= dispatch_schedule(problem).makespan
 
 
 # ---- warm starts -----------------------------------------------------------------------

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import random
 import time
-from dataclasses import replace
 
 import pytest
 from hypothesis import given, settings
@@ -32,7 +31,13 @@ from hindsched.solvers.cpsat_lns import (
     skeleton_bound,
 )
 from hindsched.solvers.dispatch import dispatch_schedule
-from solvers.cases import known_optimum, scheduling_problems
+from solvers.cases import (
+    blocked_problems,
+    known_optimum,
+    mitigation_problem,
+    released,
+    scheduling_problems,
+)
 
 from conftest import FJSP_DIR, assert_valid
 from reference import optimal_makespan
@@ -195,12 +200,80 @@ def test_small_problems_never_see_the_lns(monkeypatch, tiny):
     assert runs == []
 
 
-def test_problems_with_blocks_are_left_to_the_whole_model(monkeypatch):
+def _lns_steps(runs: list[LnsStats]) -> int:
+    return sum(sum(row[0] for row in s.steps.values()) for s in runs)
+
+
+@pytest.mark.parametrize("kind", ["blocks", "releases"])
+def test_blocked_and_released_problems_get_the_lns_reproducibly(monkeypatch, kind):
+    # a mitigation problem (robots down from a failing attempt until the reset) at 56
+    # tasks, and the same once the attempts have failed (robots released by the reset)
     runs = _count_lns(monkeypatch)
-    problem = determinize(State.initial(read_fjs(FJSP_DIR / "brandimarte" / "mk01.fjs")))
-    blocked = replace(problem, blocks=((0, 0, 1),))
-    CpSatSolver({"workers": 1, "max_deterministic_time": 0.05, **FORCE_LNS}).solve(blocked)
-    assert runs == []
+    problem = mitigation_problem(seed=102)
+    if kind == "releases":
+        problem = released(problem)
+        assert problem.releases and not problem.blocks
+    solver = CpSatSolver({"workers": 1, "max_deterministic_time": 0.3, **FORCE_LNS})
+    one, two = solver.solve(problem), solver.solve(problem)
+    assert len(runs) == 2 and _lns_steps(runs) > 2
+    assert_valid(problem, one)
+    assert one.assignments == two.assignments
+    whole = CpSatSolver({"workers": 1, "max_deterministic_time": 0.3, "lns": False})
+    bound = whole.solve(problem).lower_bound
+    assert bound <= one.makespan and one.lower_bound <= two.makespan
+
+
+@settings(max_examples=30, deadline=None)
+@given(blocked_problems(max_tasks=8), st.integers(0, 3))
+def test_lns_steps_keep_every_block_and_never_worsen(problem, seed):
+    # random blocks (k, a, u): a on agent k or not, u before or after a
+    first = dispatch_schedule(problem)
+    if not first.has_solution:
+        return
+    by = first.by_task()
+    agent = [problem.agent_index[by[t].agent] for t in problem.tasks]
+    start = incumbent_of(problem, agent, [by[t].start for t in problem.tasks])
+    if start is None:
+        return  # its order is not semi-active under the blocks: no LNS start from it
+    assert_valid(problem, _as_schedule(problem, start))
+    assert start.makespan <= first.makespan
+    pool = Pool(start, 0)
+    improve(problem, pool, _work_budget(0.02, seed, size0=2.0))
+    assert_valid(problem, _as_schedule(problem, pool.incumbent))
+    best = CpSatSolver({"workers": 1, "lns": False}).solve(problem)
+    assert best.status is Status.OPTIMAL
+    assert best.makespan <= pool.incumbent.makespan <= start.makespan
+
+
+@pytest.mark.parametrize("kind", sorted(NEIGHBOURHOODS))
+def test_a_blocked_submodel_is_exact_about_the_schedule_it_returns(kind):
+    problem = mitigation_problem(seed=103)
+    inc = _dispatch_incumbent(problem)
+    rng = random.Random(7)
+    for size in (5, 15, 30, 45):
+        freed = NEIGHBOURHOODS[kind](problem, inc, size, rng)
+        sub = _SubModel(problem, inc, freed, 0)
+        solver = cp_model.CpSolver()
+        solver.parameters.num_workers = 1
+        solver.parameters.max_deterministic_time = 0.05
+        assert solver.solve(sub.model) in (cp_model.OPTIMAL, cp_model.FEASIBLE)
+        rebuilt = incumbent_of(problem, *sub.read(solver))
+        assert rebuilt is not None
+        assert rebuilt.makespan <= round(solver.objective_value) <= inc.makespan
+        assert skeleton_bound(problem, inc, freed) <= round(solver.best_objective_bound)
+        assert_valid(problem, _as_schedule(problem, rebuilt))
+        inc = rebuilt
+
+
+def test_two_releases_of_one_agent_leave_it_a_schedule():
+    # the robot waits for both resets; two release intervals from 0 used to overlap
+    problem = released(mitigation_problem(seed=102))
+    assert [k for k, _ in problem.releases] == [1, 1]
+    for options in ({"lns": False}, FORCE_LNS):
+        result = CpSatSolver({"workers": 1, "max_deterministic_time": 0.3, **options}).solve(
+            problem
+        )
+        assert_valid(problem, result)
 
 
 def test_the_lns_path_starts_from_a_warm_start_and_keeps_it(monkeypatch):

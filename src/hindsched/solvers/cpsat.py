@@ -11,8 +11,9 @@ On a problem of at least ``lns_min_tasks`` tasks that the whole model does not
 solve within its probe (a share of the limits), the best schedule is improved by
 the large neighbourhood search of :mod:`hindsched.solvers.cpsat_lns`, one thread
 per worker; once it stalls, the whole model runs again from its best schedule,
-which may still prove it optimal. Small problems, the searches' hundreds of
-short solves, never leave the whole model; a work limit with one worker keeps the
+which may still prove it optimal (blocks and releases included: mitigation
+problems get the LNS too). Small problems, the searches' hundreds of short
+solves, never leave the whole model; a work limit with one worker keeps the
 answer reproducible on either path.
 """
 
@@ -157,15 +158,10 @@ class CpSatSolver(Solver):
 
     def _lns_applies(self, problem: SchedulingProblem) -> bool:
         """Never on the small problems the searches solve by the hundred (the whole
-        model is best there), nor when the whole model gets the whole limit, nor with
-        blocks (the whole model has them; the LNS submodel and its semi-active
-        schedules do not)."""
+        model is best there), nor when the whole model gets the whole limit."""
         movable = len(problem.tasks) - len(problem.running)
         return (
-            self.options.lns
-            and self._probe_share() < 1
-            and movable >= self.options.lns_min_tasks
-            and not problem.blocks
+            self.options.lns and self._probe_share() < 1 and movable >= self.options.lns_min_tasks
         )
 
     def _solve_whole(self, model: _Model, time_limit_s: float, work: float | None) -> Schedule:
@@ -357,6 +353,14 @@ def _start_pool(problem: SchedulingProblem, schedules: list[Schedule], bound: in
     return None if best is None else Pool(best, bound)
 
 
+def _by_agent(releases: Any, end: Any) -> dict[int, list[Any]]:
+    """The ends of each agent's release tasks."""
+    out: dict[int, list[Any]] = {}
+    for k, i in releases:
+        out.setdefault(k, []).append(end[i])
+    return out
+
+
 def _set_parameter(params: Any, key: str, value: Any) -> None:
     if key.startswith("_") or not hasattr(params, key):
         raise ConfigError(f"solver cpsat: unknown CP-SAT parameter {key}")
@@ -432,10 +436,15 @@ class _Model:
             self.model.add(self.start[j] >= self.end[i])
 
     def _releases(self) -> None:
-        """An unavailable agent is blocked from 0 until its release task ends."""
-        for k, i in self.p.releases:
-            block = self.model.new_interval_var(0, self.end[i], self.end[i], f"r{k}_{i}")
-            self.per_agent[k].append(block)
+        """An unavailable agent is blocked from 0 until its release tasks end (one
+        interval up to the last of them: two intervals from 0 would overlap)."""
+        for k, ends in _by_agent(self.p.releases, self.end).items():
+            if len(ends) == 1:
+                until = ends[0]
+            else:
+                until = self.model.new_int_var(0, self.horizon, f"r{k}")
+                self.model.add_max_equality(until, ends)
+            self.per_agent[k].append(self.model.new_interval_var(0, until, until, f"r{k}"))
 
     def _blocks(self) -> None:
         """Block (k, a, u): a task on agent k (other than a and u) ends by the end of a

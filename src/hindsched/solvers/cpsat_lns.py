@@ -17,6 +17,13 @@ about half of its submodels are solved to optimality within the step's limit, as
 CP-SAT's own LNS does. Every random choice comes from the budget's seed and, with
 a work limit, every limit is work, so one thread gives the same answer every time.
 Threads share a :class:`Pool` holding the best schedule and bound.
+
+Releases (an agent idle until a task ends) and blocks (an agent down from the end
+of its failing attempt until its reset ends: the mitigation problems of eq. 13) are
+kept as the checker reads them. In a semi-active schedule a block's side is the
+order: tasks after the failing attempt on its agent wait for the reset; in a
+submodel every task that may take the agent chooses its side, as in the whole
+model, and the suffix left out starts after the blocks it does not contain.
 """
 
 from __future__ import annotations
@@ -98,11 +105,15 @@ def incumbent_of(
     # a release (k, i) holds every other task of agent k until i ends
     for k, i in problem.releases:
         succ[i].extend(t for t in seqs[k] if t != i)
+    ends = [start[i] + dur[i] for i in range(n)]
+    before = _block_arcs(problem, agent, seqs, ends, succ)
     found = _longest_paths(dur, succ)
     if found is None:
         return None
     est, order = found
     if any(est[i] != 0 for i in problem.running):
+        return None
+    if any(est[x] + dur[x] > est[a] + dur[a] for x, a in before):
         return None
     tail = [0] * n
     for i in reversed(order):
@@ -110,6 +121,35 @@ def incumbent_of(
     makespan = max((est[i] + dur[i] for i in range(n)), default=0)
     end = tuple(est[i] + dur[i] for i in range(n))
     return Incumbent(tuple(agent), tuple(est), end, makespan, tuple(tail))
+
+
+def _block_arcs(
+    problem: SchedulingProblem,
+    agent: Sequence[int],
+    seqs: Sequence[Sequence[int]],
+    ends: Sequence[int],
+    succ: list[list[int]],
+) -> list[tuple[int, int]]:
+    """Block (k, a, u) as the checker reads it: every task x of agent k (but a and u)
+    ends by the end of a or starts once u has ended. With a on agent k, the side is the
+    order: tasks after a wait for u (an arc u -> x added to ``succ``), tasks before it
+    end before a starts. Otherwise the side is read from ``ends`` (the schedule the
+    order comes from); the pairs (x, a) returned must still be checked: x ends by a."""
+    before: list[tuple[int, int]] = []
+    for k, a, u in problem.blocks:
+        seq = seqs[k]
+        if agent[a] == k:
+            at = seq.index(a)
+            succ[u].extend(x for x in seq[at + 1 :] if x != u)
+            continue
+        for x in seq:
+            if x in (a, u):
+                continue
+            if ends[x] <= ends[a]:
+                before.append((x, a))
+            else:
+                succ[u].append(x)
+    return before
 
 
 def _longest_paths(
@@ -156,6 +196,11 @@ def skeleton_bound(problem: SchedulingProblem, inc: Incumbent, freed: set[int]) 
         firsts[k] = kept
     for k, i in problem.releases:
         succ[i].extend(t for t in firsts[k] if t != i)
+    # a block whose failing task a is kept on its agent: the kept tasks after it wait
+    for k, a, u in problem.blocks:
+        if a not in freed and inc.agent[a] == k:
+            kept = firsts[k]
+            succ[u].extend(x for x in kept[kept.index(a) + 1 :] if x != u)
     found = _longest_paths(dur, succ)
     if found is None:
         return 0
@@ -516,6 +561,7 @@ class _SubModel:
         self._precedence()
         self._kept_order()
         self._releases()
+        self._blocks()
         self._no_overlap()
         self._into_suffix()
         self._makespan()
@@ -525,7 +571,7 @@ class _SubModel:
         """Kept tasks starting once every freed task has ended; none if a release
         task would be among them (it holds an agent the freed tasks may move to)."""
         inc, n = self.inc, len(self.p.tasks)
-        cut = max(inc.end[i] for i in self.freed)
+        cut = self._block_cut(max(inc.end[i] for i in self.freed))
         suffix = [
             not self.fixed[i] and i not in self.freed and inc.start[i] >= cut for i in range(n)
         ]
@@ -541,6 +587,25 @@ class _SubModel:
                     return [False] * n
                 seen = seen or suffix[i]
         return suffix
+
+    def _block_cut(self, cut: int) -> int:
+        """The suffix's start, moved past blocks so that each block (k, a, u) has a and
+        u both in the suffix with a on agent k (its constraint is then the suffix's
+        kept order) or neither, and every suffix task of agent k starting once a and u
+        have ended (it waits for u, which the submodel states by u's end and a tail)."""
+        inc = self.inc
+        moved = True
+        while moved:
+            moved = False
+            for k, a, u in self.p.blocks:
+                inside = inc.agent[a] == k and inc.start[a] >= cut and inc.start[u] >= cut
+                if inside:
+                    continue
+                # start + 1: a task of zero duration at the cut leaves the suffix too
+                past = max(inc.end[a], inc.end[u], inc.start[a] + 1, inc.start[u] + 1)
+                if past > cut:
+                    cut, moved = past, True
+        return cut
 
     def _fixed_blocks(self) -> None:
         """Fixed tasks as constant intervals, contiguous ones merged: free tasks may
@@ -609,15 +674,77 @@ class _SubModel:
                 prev = i
 
     def _releases(self) -> None:
-        """An unavailable agent is blocked from 0 until its release task ends."""
+        """An unavailable agent is blocked from 0 until its release tasks end (one
+        interval up to the last of them: two intervals from 0 would overlap)."""
+        per_agent: dict[int, list[int]] = {}
         for k, i in self.p.releases:
-            if self.fixed[i]:
-                e = self.inc.end[i]
-                if e > 0:
-                    self.per_agent[k].append(self.model.new_fixed_size_interval_var(0, e, f"r{k}"))
+            per_agent.setdefault(k, []).append(i)
+        m = self.model
+        for k, tasks in per_agent.items():
+            known = max((self.inc.end[i] for i in tasks if self.fixed[i]), default=0)
+            ends = [self.end[i] for i in tasks if not self.fixed[i]]
+            if not ends:
+                if known > 0:
+                    self.per_agent[k].append(m.new_fixed_size_interval_var(0, known, f"r{k}"))
+                continue
+            if len(ends) == 1 and known == 0:
+                until = ends[0]
             else:
-                end = self.end[i]
-                self.per_agent[k].append(self.model.new_interval_var(0, end, end, f"r{k}_{i}"))
+                until = m.new_int_var(known, max(known, self.inc.makespan), f"r{k}")
+                m.add_max_equality(until, [*ends, known])
+            self.per_agent[k].append(m.new_interval_var(0, until, until, f"r{k}"))
+
+    def _blocks(self) -> None:
+        """Block (k, a, u), as the checker reads it: a task on agent k other than a and
+        u ends by the end of a or starts once u has ended. Stated for every modelled
+        task that may take agent k and every fixed one on it (unless a and u are fixed
+        too: the incumbent keeps it); suffix tasks wait for u (:meth:`_into_suffix`),
+        or, with a and u in the suffix, come after every modelled task of agent k."""
+        for b, (k, a, u) in enumerate(self.p.blocks):
+            if self.suffix[a] and self.suffix[u]:
+                continue
+            ea, eu = self._end_of(a), self._end_of(u)
+            settled = self.fixed[a] and self.fixed[u]
+            for x in range(len(self.p.tasks)):
+                if x in (a, u) or self.suffix[x]:
+                    continue
+                if self.fixed[x]:
+                    if settled or self.inc.agent[x] != k:
+                        continue
+                    on: list[Any] = []
+                else:
+                    lits = self.chosen[x]
+                    if k not in lits:
+                        continue
+                    on = [] if len(lits) == 1 else [lits[k]]
+                self._either(on, (self._end_of(x), ea), (eu, self._start_of(x)), f"z{b}_{x}")
+
+    def _either(
+        self, on: list[Any], first: tuple[Any, Any], second: tuple[Any, Any], name: str
+    ) -> None:
+        """``first[0] <= first[1]`` or ``second[0] <= second[1]`` when every literal of
+        ``on`` holds; a side between constants is decided here."""
+        sides = []
+        for lo, hi in (first, second):
+            if isinstance(lo, int) and isinstance(hi, int):
+                if lo <= hi:
+                    return  # this side holds already
+                continue
+            sides.append((lo, hi))
+        m = self.model
+        if not sides:
+            if on:
+                m.add_bool_or([~x for x in on])  # neither side can hold: not on agent k
+            else:
+                never = m.new_bool_var(name)
+                m.add_bool_or([never])
+                m.add_bool_or([~never])
+        elif len(sides) == 1:
+            m.add(sides[0][0] <= sides[0][1]).only_enforce_if(on)
+        else:
+            z = m.new_bool_var(name)
+            m.add(sides[0][0] <= sides[0][1]).only_enforce_if([*on, z])
+            m.add(sides[1][0] <= sides[1][1]).only_enforce_if([*on, ~z])
 
     def _no_overlap(self) -> None:
         """Eq. (8): one task at a time per agent."""
@@ -649,6 +776,10 @@ class _SubModel:
             for kk, r in self.p.releases:
                 if kk == k:
                     self._at_least(r, tail[first])
+            for kk, _, u in self.p.blocks:
+                # the suffix of a blocked agent starts once a and u have ended (_block_cut)
+                if kk == k and not self.suffix[u]:
+                    self._at_least(u, tail[first])
 
     def _at_least(self, i: int, tail: int) -> None:
         if self.fixed[i]:
