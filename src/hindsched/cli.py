@@ -136,8 +136,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
         "idle_agents": list(state.idle_agents),
         "searches": {},
     }
+    if args.budget is not None:
+        for label in setup.searches:
+            _budgeted(setup, label, args.budget)  # every search can keep it, or none runs
     for label in setup.searches:
-        search = setup.search(label)
+        search = _budgeted(setup, label, args.budget)
         try:
             out["searches"][label] = runs.decision_json(
                 search.decide(state, setup.domain, setup.solver)
@@ -148,6 +151,16 @@ def cmd_plan(args: argparse.Namespace) -> int:
                 close()
     _emit(json.dumps(out, indent=2) + "\n", args.output)
     return 0
+
+
+def _budgeted(setup: Any, label: str, budget: float | None) -> Any:
+    """A fresh search; with ``--budget``, its ``max_time_s`` set to the budget."""
+    if budget is None:
+        return setup.search(label)
+    plugin = setup.searches[label]
+    if "max_time_s" not in type(plugin.options).model_fields:
+        raise InputError(f"search {label} has no max_time_s option: it cannot keep --budget")
+    return plugin.cls(plugin.options.model_copy(update={"max_time_s": budget}))
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
@@ -299,6 +312,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("config", help="a run configuration (YAML)")
     p.add_argument("--state", help="the cell's current state (YAML); default: the start")
     p.add_argument("--output", help="write the JSON here instead of stdout")
+    p.add_argument(
+        "--budget", type=_positive, help="seconds each search may take (sets its max_time_s)"
+    )
     p.set_defaults(run=cmd_plan)
 
     p = sub.add_parser("simulate", help="simulate every configured search on common scenarios")
