@@ -1,0 +1,186 @@
+"""Time per decision of one search on one run of an experiment config (issue 13).
+
+Runs the (case, method, run) of an experiment's grid exactly as the experiment
+would, times every decision, and writes one JSON line per decision (time, the
+search's stats: low-level calls, cache hits, budget used) and a last line with
+the run's makespan, so median, p95 and max per decision come from the file.
+``--decisions N`` stops after N decisions (a first-decision measurement at 100
+tasks needs no whole run); ``--profile FILE`` keeps a cProfile of the decisions
+(``python -m pstats FILE``) and prints where the time went. A benchmark: nothing
+is asserted.
+
+    python benchmarks/decisions.py configs/paper/table3-100.yaml --case 100 --method ho \\
+        --run 0 --output out/ho-100-run0.jsonl --profile out/ho-100-run0.prof
+    python benchmarks/decisions.py --report out/*.jsonl
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import json
+import math
+import pstats
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from hindsched.core.domain import Domain
+from hindsched.core.errors import HindschedError
+from hindsched.core.plugins import get_plugin
+from hindsched.core.search import Decision, Search
+from hindsched.core.simulator import check_execution, simulate
+from hindsched.core.solver import Solver
+from hindsched.core.state import State
+from hindsched.experiments.config import load_experiment
+from hindsched.experiments.specs import expand, instance
+
+
+class _Enough(Exception):
+    """Raised by the timed search once it made the decisions asked for."""
+
+
+class _Timed(Search):
+    """Wraps a search: times each decision, writes it out, stops after ``limit``."""
+
+    def __init__(
+        self, inner: Search, out: Any, limit: int | None, profile: cProfile.Profile | None
+    ):
+        self.inner, self.out, self.limit, self.profile = inner, out, limit, profile
+        self.name = inner.name
+        self.count = 0
+
+    def reset(self, seed: int = 0) -> None:
+        self.inner.reset(seed)
+
+    def decide(self, state: State, domain: Domain, solver: Solver) -> Decision:
+        if self.limit is not None and self.count >= self.limit:
+            raise _Enough
+        began = time.perf_counter()
+        cpu = time.process_time()
+        if self.profile is not None:
+            self.profile.enable()
+        try:
+            decision = self.inner.decide(state, domain, solver)
+        finally:
+            if self.profile is not None:
+                self.profile.disable()
+        row = {
+            "decision": self.count,
+            "time": state.time,
+            "wall_s": round(time.perf_counter() - began, 4),
+            "cpu_s": round(time.process_time() - cpu, 4),
+            "tasks_left": sum(1 for t in state.tasks if t.phase.name != "DONE"),
+            "action": [list(a) for a in decision.action],
+            "stats": {k: v for k, v in decision.stats.items() if k != "alternatives"},
+        }
+        self.out.write(json.dumps(row) + "\n")
+        self.out.flush()
+        self.count += 1
+        return decision
+
+
+def measure(args: argparse.Namespace) -> None:
+    exp = load_experiment(args.config, cases=[args.case])
+    specs = [s for s in expand(exp) if s.method == args.method and s.run == args.run]
+    if not specs:
+        raise HindschedError(f"no run {args.run} of method {args.method} in case {args.case}")
+    spec = specs[0]
+    domain, problem = instance(spec)
+    solver = get_plugin("solver", spec.solver[0])(json.loads(spec.solver[1]))
+    inner = get_plugin("search", spec.search[0])(json.loads(spec.search[1]))
+    profile = cProfile.Profile() if args.profile else None
+    commit = (
+        args.commit
+        or subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=False
+        ).stdout.strip()
+    )
+    Path(args.output).parent.mkdir(parents=True, exist_ok=True)
+    with open(args.output, "w", encoding="utf-8") as out:
+        head = {
+            "config": str(args.config),
+            "case": args.case,
+            "method": args.method,
+            "run": args.run,
+            "scenario": spec.scenario.name,
+            "tasks": len(problem.tasks),
+            "search": json.loads(spec.search[1]),
+            "solver": [spec.solver[0], json.loads(spec.solver[1])],
+            "commit": commit,
+        }
+        out.write(json.dumps({"header": head}) + "\n")
+        timed = _Timed(inner, out, args.decisions, profile)
+        began = time.perf_counter()
+        try:
+            result = simulate(problem, domain, timed, solver, spec.scenario)
+        except _Enough:
+            end = {"stopped_after": timed.count}
+        else:
+            errors = check_execution(result)
+            end = {"makespan": result.makespan, "decisions": result.decisions, "errors": errors}
+        finally:
+            close = getattr(inner, "close", None)
+            if close is not None:
+                close()
+        end["wall_s"] = round(time.perf_counter() - began, 2)
+        out.write(json.dumps({"end": end}) + "\n")
+    if profile is not None:
+        profile.dump_stats(args.profile)
+        text = io.StringIO()
+        pstats.Stats(profile, stream=text).sort_stats("cumulative").print_stats(30)
+        print(text.getvalue())
+    print(json.dumps(end))
+
+
+def _pct(xs: list[float], q: float) -> float:
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, math.ceil(q * len(xs)) - 1)]
+
+
+def report(paths: list[str]) -> None:
+    print(
+        f"{'file':>40} {'dec':>4} {'first':>7} {'median':>7} {'p95':>7} {'max':>7} {'makespan':>8}"
+    )
+    for p in paths:
+        rows = [json.loads(line) for line in Path(p).read_text(encoding="utf-8").splitlines()]
+        times = [r["wall_s"] for r in rows if "decision" in r]
+        end = next((r["end"] for r in rows if "end" in r), {})
+        if not times:
+            continue
+        print(
+            f"{Path(p).name:>40} {len(times):>4} {times[0]:7.2f} {statistics.median(times):7.2f} "
+            f"{_pct(times, 0.95):7.2f} {max(times):7.2f} {end.get('makespan', '-')!s:>8}"
+        )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("config", nargs="?")
+    parser.add_argument("--case")
+    parser.add_argument("--method")
+    parser.add_argument("--run", type=int, default=0)
+    parser.add_argument("--decisions", type=int, default=None)
+    parser.add_argument("--output")
+    parser.add_argument("--profile")
+    parser.add_argument("--commit", help="the code's commit, when not run from a git clone")
+    parser.add_argument("--report", nargs="+", help="summarise decision files")
+    args = parser.parse_args()
+    try:
+        if args.report:
+            report(args.report)
+            return
+        if not (args.config and args.case and args.method and args.output):
+            raise HindschedError("give CONFIG --case --method --output (or --report FILES)")
+        measure(args)
+    except HindschedError as err:
+        print(f"decisions: {err}", file=sys.stderr)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main()
