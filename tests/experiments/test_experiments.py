@@ -116,24 +116,34 @@ def test_a_changed_config_is_refused(finished, tmp_path):
         run_experiment(load_experiment(changed), out, resume=True, quiet=True)
 
 
-def test_process_executor_gives_the_same_records(finished, tmp_path):
-    out = tmp_path / "processes"
+@pytest.fixture(scope="module")
+def on_processes(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exp") / "processes"
     run_experiment(
         load_experiment(CONFIG), out, executor="process", workers=2, quiet=True, figures=False
     )
-    ours = sorted(map(outcome, rows(out)), key=key_of)
+    return out
+
+
+def test_process_executor_gives_the_same_records(finished, on_processes):
+    ours = sorted(map(outcome, rows(on_processes)), key=key_of)
     theirs = sorted(map(outcome, rows(finished)), key=key_of)
     assert ours == theirs
 
 
-def test_ray_executor_gives_the_same_records(finished, tmp_path):
-    pytest.importorskip("ray")
+@pytest.mark.timeout(600)
+def test_ray_executor_gives_the_same_records_as_processes(on_processes, tmp_path, monkeypatch):
+    # a local Ray cluster of 2 CPUs, no dashboard, started and shut down by the executor
+    ray = pytest.importorskip("ray")
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    assert not ray.is_initialized()
     out = tmp_path / "ray"
     run_experiment(
         load_experiment(CONFIG), out, executor="ray", workers=2, quiet=True, figures=False
     )
+    assert not ray.is_initialized()
     assert sorted(map(outcome, rows(out)), key=key_of) == sorted(
-        map(outcome, rows(finished)), key=key_of
+        map(outcome, rows(on_processes)), key=key_of
     )
 
 

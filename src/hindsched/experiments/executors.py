@@ -61,7 +61,9 @@ def _ray(specs: Sequence[RunSpec], workers: int, address: str | None) -> Iterato
     started = not ray.is_initialized()
     if started:
         options: dict[str, Any] = {
-            "address": address,
+            # without an address, a cluster of this machine alone, started here ("local":
+            # not whatever RAY_ADDRESS or an earlier `ray start` points at)
+            "address": address or "local",
             "include_dashboard": False,
             "log_to_driver": False,
             "configure_logging": False,
