@@ -38,6 +38,8 @@ def test_no_failure_when_the_draw_says_so():
 def test_same_scenario_same_run():
     one, two = failing_run().to_json(), failing_run().to_json()
     one.pop("planning_time_s"), two.pop("planning_time_s")  # wall-clock, the rest is exact
+    for stats in (*one["stats"], *two["stats"]):
+        stats.pop("used_s", None)  # wall-clock too (the anytime budget's report)
     assert one == two
 
 
