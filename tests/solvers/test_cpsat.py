@@ -213,7 +213,9 @@ def test_blocked_and_released_problems_get_the_lns_reproducibly(monkeypatch, kin
     if kind == "releases":
         problem = released(problem)
         assert problem.releases and not problem.blocks
-    solver = CpSatSolver({"workers": 1, "max_deterministic_time": 0.3, **FORCE_LNS})
+    # only work limits it (a loaded machine must not reach a wall-clock limit first)
+    work = {"workers": 1, "max_deterministic_time": 0.3, "time_limit_s": 600}
+    solver = CpSatSolver({**work, **FORCE_LNS})
     one, two = solver.solve(problem), solver.solve(problem)
     assert len(runs) == 2 and _lns_steps(runs) > 2
     assert_valid(problem, one)
