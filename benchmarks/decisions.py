@@ -143,18 +143,28 @@ def _pct(xs: list[float], q: float) -> float:
 
 
 def report(paths: list[str]) -> None:
+    """Per file: decisions, then first / median / p95 / max seconds per decision, in CPU
+    time of the process (what a loaded machine does not inflate) and wall clock."""
     print(
-        f"{'file':>40} {'dec':>4} {'first':>7} {'median':>7} {'p95':>7} {'max':>7} {'makespan':>8}"
+        f"{'file':>28} {'dec':>4} | cpu: {'first':>6} {'median':>6} {'p95':>6} {'max':>6} "
+        f"| wall: {'first':>6} {'median':>6} {'p95':>6} {'max':>6} | {'calls/dec':>9} makespan"
     )
     for p in paths:
         rows = [json.loads(line) for line in Path(p).read_text(encoding="utf-8").splitlines()]
-        times = [r["wall_s"] for r in rows if "decision" in r]
+        decisions = [r for r in rows if "decision" in r]
         end = next((r["end"] for r in rows if "end" in r), {})
-        if not times:
+        if not decisions:
             continue
+        cols = []
+        for key in ("cpu_s", "wall_s"):
+            xs = [r[key] for r in decisions]
+            cols.append(
+                f"{xs[0]:6.1f} {statistics.median(xs):6.1f} {_pct(xs, 0.95):6.1f} {max(xs):6.1f}"
+            )
+        calls = statistics.fmean(r["stats"].get("solver_calls", 0) for r in decisions)
         print(
-            f"{Path(p).name:>40} {len(times):>4} {times[0]:7.2f} {statistics.median(times):7.2f} "
-            f"{_pct(times, 0.95):7.2f} {max(times):7.2f} {end.get('makespan', '-')!s:>8}"
+            f"{Path(p).name:>28} {len(decisions):>4} | cpu: {cols[0]} | wall: {cols[1]} "
+            f"| {calls:9.1f} {end.get('makespan', '-')}"
         )
 
 
