@@ -224,6 +224,12 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_serve(args: argparse.Namespace) -> int:
+    from hindsched.service.server import serve
+
+    return serve(args.config, args.host, args.port, args.db, args.log_level)
+
+
 def _option_pairs(pairs: Sequence[str]) -> dict[str, Any]:
     """``KEY=VALUE`` pairs, each value read as YAML (``3``, ``0.5``, ``[0.1, 0.2]``, ``true``)."""
     import yaml
@@ -342,6 +348,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--output", required=True, help="the problem file to write (.yaml or .json)")
     p.set_defaults(run=cmd_generate)
+
+    p = sub.add_parser("serve", help="serve next actions to cell controllers over HTTP")
+    p.add_argument("config", help="a run configuration (YAML): the cells' defaults")
+    p.add_argument("--host", default="127.0.0.1", help="address to listen on (default: loopback)")
+    p.add_argument("--port", type=int, default=8000, help="port (default: 8000; 0: any free)")
+    p.add_argument("--db", default="cells.sqlite", help="SQLite database (default: cells.sqlite)")
+    p.add_argument(
+        "--log-level",
+        choices=("critical", "error", "warning", "info", "debug"),
+        default="info",
+        help="server log level (default: info)",
+    )
+    p.set_defaults(run=cmd_serve)
 
     p = sub.add_parser("plugins", help="list registered domains, solvers and searches")
     p.add_argument("--json", action="store_true", help="print JSON")

@@ -1,0 +1,171 @@
+"""The FastAPI application of ``hindsched serve``: routes, error replies, the cell page.
+
+Built by :func:`create_app` (a served run configuration and a database path);
+the store and the cells are opened in the app's lifespan and handed to routes
+through a dependency. Routes are plain functions, so FastAPI runs them in its
+thread pool: a long plan for one cell (under that cell's lock) does not block
+requests for another. Every refusal is a 4xx whose ``detail`` is one line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Any
+
+from fastapi import Depends, FastAPI, Query, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse
+from fastapi.staticfiles import StaticFiles
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from hindsched.core.config import LoadedRun, load_run_config
+from hindsched.core.errors import HindschedError
+from hindsched.service.cells import Cells, UnknownCell
+from hindsched.service.events import EventRefused
+from hindsched.service.models import (
+    CellCreate,
+    CellCreated,
+    CellState,
+    CellSummary,
+    EventIn,
+    EventOut,
+    NextAction,
+    ScheduleOut,
+)
+from hindsched.service.store import Store
+
+__all__ = ["create_app"]
+
+STATIC = resources.files("hindsched.service") / "static"
+
+_ERRORS: dict[int | str, dict[str, Any]] = {
+    404: {"description": "no such cell"},
+    409: {"description": "the event contradicts the cell"},
+    422: {"description": "a malformed request, or one naming what the cell does not have"},
+}
+
+
+def _one_line(err: RequestValidationError) -> str:
+    parts = []
+    for e in err.errors()[:3]:
+        loc = ".".join(str(x) for x in e.get("loc", ()) if x != "body")
+        msg = "unknown key" if e.get("type") == "extra_forbidden" else e.get("msg", "invalid")
+        parts.append(f"{loc}: {msg}" if loc else str(msg))
+    return "; ".join(parts).replace("\n", " ")
+
+
+def create_app(config: str | Path | LoadedRun, db_path: str | Path) -> FastAPI:
+    """The service for a run configuration (the cells' defaults), storing in ``db_path``."""
+    loaded = config if isinstance(config, LoadedRun) else load_run_config(config)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        store = Store(db_path)
+        app.state.cells = Cells(loaded, store)
+        try:
+            yield
+        finally:
+            store.close()
+
+    app = FastAPI(
+        title="hindsched planning service",
+        summary="Next joint actions for robot/human cells by hindsight optimization",
+        version="1",
+        lifespan=lifespan,
+    )
+    _handlers(app)
+    _routes(app)
+    app.mount("/static", StaticFiles(directory=str(STATIC)), name="static")
+    return app
+
+
+def _handlers(app: FastAPI) -> None:
+    @app.exception_handler(RequestValidationError)
+    async def invalid(request: Request, err: RequestValidationError) -> JSONResponse:
+        return JSONResponse({"detail": _one_line(err)}, status_code=422)
+
+    @app.exception_handler(UnknownCell)
+    async def unknown(request: Request, err: UnknownCell) -> JSONResponse:
+        return JSONResponse({"detail": str(err)}, status_code=404)
+
+    @app.exception_handler(EventRefused)
+    async def refused(request: Request, err: EventRefused) -> JSONResponse:
+        return JSONResponse({"detail": str(err)}, status_code=err.status)
+
+    @app.exception_handler(HindschedError)
+    async def user_error(request: Request, err: HindschedError) -> JSONResponse:
+        return JSONResponse({"detail": str(err).splitlines()[0]}, status_code=422)
+
+    @app.exception_handler(StarletteHTTPException)
+    async def http(request: Request, err: StarletteHTTPException) -> JSONResponse:
+        return JSONResponse({"detail": str(err.detail)}, status_code=err.status_code)
+
+
+def get_cells(request: Request) -> Cells:
+    """The app's cells (opened in its lifespan)."""
+    cells: Cells = request.app.state.cells
+    return cells
+
+
+CellsDep = Annotated[Cells, Depends(get_cells)]
+
+
+def _routes(app: FastAPI) -> None:
+    @app.get("/", include_in_schema=False)
+    def index() -> RedirectResponse:
+        return RedirectResponse("/static/index.html")
+
+    @app.post("/cells", response_model=CellCreated, status_code=201, responses=_ERRORS)
+    def create_cell(body: CellCreate, cells: CellsDep) -> dict[str, Any]:
+        """Create a cell from a problem file's content or a domain (defaults: the served
+        configuration's search, solver, problem or domain)."""
+        return {"id": cells.create(body)}
+
+    @app.get("/cells", response_model=list[CellSummary])
+    def list_cells(cells: CellsDep) -> list[dict[str, Any]]:
+        """Every cell the service keeps."""
+        return cells.summaries()
+
+    @app.get("/cells/{cell_id}", response_model=CellState, responses=_ERRORS)
+    def cell_state(cell_id: int, cells: CellsDep) -> dict[str, Any]:
+        """The cell's state: time, done and running tasks (a ``plan --state`` file) and more."""
+        return cells.state(cell_id)
+
+    @app.post(
+        "/cells/{cell_id}/events", response_model=EventOut, status_code=201, responses=_ERRORS
+    )
+    def post_event(cell_id: int, event: EventIn, cells: CellsDep) -> dict[str, Any]:
+        """Record what happened: a task started, ended, or failed. Stored before the reply."""
+        return cells.post_event(cell_id, event)
+
+    @app.get("/cells/{cell_id}/events", response_model=list[dict[str, Any]], responses=_ERRORS)
+    def events(cell_id: int, cells: CellsDep) -> list[dict[str, Any]]:
+        """The cell's event log, in order."""
+        return cells.events(cell_id)
+
+    @app.get("/cells/{cell_id}/next", response_model=NextAction, responses=_ERRORS)
+    def next_action(
+        cell_id: int,
+        cells: CellsDep,
+        budget_s: Annotated[
+            float | None,
+            Query(gt=0, le=3600, description="wall-clock seconds for the search (max_time_s)"),
+        ] = None,
+    ) -> dict[str, Any]:
+        """The joint action the idle agents should start now, with the alternatives the
+        search weighed. Decided once per state: asking again returns the same answer."""
+        return cells.next_action(cell_id, budget_s)
+
+    @app.get("/cells/{cell_id}/schedule", response_model=ScheduleOut, responses=_ERRORS)
+    def schedule(cell_id: int, cells: CellsDep) -> dict[str, Any]:
+        """The executed, running and planned schedule (the schedule JSON of ``solve``)."""
+        return cells.schedule(cell_id)
+
+    @app.get("/cells/{cell_id}/view", response_class=HTMLResponse, responses=_ERRORS)
+    def view(cell_id: int, cells: CellsDep) -> FileResponse:
+        """The cell's live page: Gantt chart, alternatives weighed, event log."""
+        cells.get(cell_id)
+        return FileResponse(str(STATIC / "view.html"), media_type="text/html")

@@ -1,0 +1,439 @@
+"""Cells kept by the service: each a problem, its domain, a solver and one search object.
+
+The search object lives as long as the cell, so a search that keeps its tree
+between decisions (``ho``'s ``reuse_tree``) keeps it here too. A decision is
+taken once per state (the same request again gets the stored answer); after it,
+domain, solver and search are pickled together into the store, so that after a
+restart the cell's search is the one the running server had and the next
+decision is the one it would have made (with call budgets, searches are
+deterministic; a wall-clock ``budget_s`` is not). Cells are loaded from the store
+lazily, on their first request, so a restart answers at once however many cells
+there are.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import pickle
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from hindsched.core.config import LoadedRun, PluginSpec, load_run_config
+from hindsched.core.domain import Domain
+from hindsched.core.dynamics import apply_action, make_action, possible_outcomes
+from hindsched.core.errors import ConfigError, HindschedError
+from hindsched.core.model import Problem
+from hindsched.core.problem_file import dump_problem, parse_problem
+from hindsched.core.scheduling import determinize
+from hindsched.core.search import Decision, Search
+from hindsched.core.solver import Solver
+from hindsched.core.state import Phase, State
+from hindsched.instances import load_instance
+from hindsched.service.events import EventRefused, apply_event
+from hindsched.service.models import CellCreate, EventIn
+from hindsched.service.store import Store
+
+__all__ = ["Cell", "Cells", "UnknownCell"]
+
+log = logging.getLogger("hindsched.service")
+
+
+class UnknownCell(HindschedError):
+    """No cell has this id."""
+
+
+@dataclass
+class Cell:
+    """One cell at run time."""
+
+    id: int
+    created: str
+    spec: dict[str, Any]
+    problem: Problem
+    domain: Domain
+    solver: Solver
+    search: Search
+    schedule_solver: Solver
+    state: State
+    events: list[tuple[dict[str, Any], str]] = field(default_factory=list)
+    decisions: dict[int, dict[str, Any]] = field(default_factory=dict)
+    lock: threading.Lock = field(default_factory=threading.Lock)
+    plan_lock: threading.Lock = field(default_factory=threading.Lock)
+    schedule_lock: threading.Lock = field(default_factory=threading.Lock)
+    schedule_cache: tuple[tuple[int, bool], dict[str, Any]] | None = None
+
+    @property
+    def seq(self) -> int:
+        """How many events the cell has taken."""
+        return len(self.events)
+
+    @property
+    def original_tasks(self) -> frozenset[str]:
+        """The task ids of the cell's problem before any contingency."""
+        return frozenset(t.id for t in self.problem.tasks)
+
+
+@dataclass
+class _Plugins:
+    problem: Problem
+    domain: Domain
+    solver: Solver
+    search: Search
+    schedule_solver: Solver
+
+
+def _resolve(spec: dict[str, Any]) -> LoadedRun:
+    data = {"solver": spec["solver"], "searches": [spec["search"]]}
+    if spec.get("domain") is not None:
+        data["domain"] = spec["domain"]
+    try:
+        return load_run_config(Path("cell"), data)
+    except ConfigError as err:
+        raise ConfigError(str(err).replace("cell: searches[0]", "search")) from None
+
+
+def _build(spec: dict[str, Any]) -> _Plugins:
+    """The cell's problem and plugins from its stored spec (the same spec, the same cell)."""
+    loaded = _resolve(spec)
+    domain: Domain = loaded.domain.create() if loaded.domain is not None else Domain()
+    if spec.get("problem") is not None:
+        problem = parse_problem(spec["problem"], "problem")
+    elif loaded.domain is not None:
+        problem = domain.generate()
+    else:
+        raise ConfigError("give a problem or a domain (the served configuration has neither)")
+    loaded.solver.cls.ensure_available()
+    search: Search = loaded.searches[0].create()
+    search.reset(int(spec.get("seed", 0)))
+    return _Plugins(problem, domain, loaded.solver.create(), search, loaded.solver.create())
+
+
+@contextmanager
+def _budget(search: Search, budget_s: float | None) -> Iterator[None]:
+    """The search's wall-clock budget (``max_time_s``) set to ``budget_s`` for one decision."""
+    if budget_s is None or "max_time_s" not in type(search).Options.model_fields:
+        yield
+        return
+    kept = search.options
+    search.options = kept.model_copy(update={"max_time_s": budget_s})
+    try:
+        yield
+    finally:
+        search.options = kept
+
+
+def can_assign(state: State) -> bool:
+    """Whether an idle agent could start a ready task (a decision epoch)."""
+    idle = set(state.idle_agents)
+    return any(a in idle for t in state.ready for a in state.problem.task(t).durations)
+
+
+def _plain(value: Any) -> Any:
+    return json.loads(json.dumps(value, default=str))
+
+
+def _assignments(pairs: Any) -> list[dict[str, str]]:
+    return [{"task": str(t), "agent": str(a)} for t, a in pairs]
+
+
+def decision_record(decision: Decision, state: State, seq: int, budget_s: float | None) -> dict:
+    """A decision as the service answers it (``Decision.stats["alternatives"]`` by the
+    convention the searches share, else the chosen action alone)."""
+    stats = dict(decision.stats)
+    chosen = _assignments(decision.action)
+    expected = decision.expected_makespan
+    raw = stats.pop("alternatives", None)
+    alternatives = (
+        [
+            {"assignments": _assignments(a["action"]), "expected_makespan": a["expected_makespan"]}
+            for a in raw
+        ]
+        if isinstance(raw, list) and raw
+        else [{"assignments": chosen, "expected_makespan": expected}]
+    )
+    return _plain(
+        {
+            "seq": seq,
+            "time": state.time,
+            "assignments": chosen,
+            "expected_makespan": expected,
+            "alternatives": alternatives,
+            "reason": None,
+            "budget_s": budget_s,
+            "wall_time_s": round(decision.wall_time_s, 4),
+            "stats": stats,
+        }
+    )
+
+
+class Cells:
+    """Every cell of the service, created or loaded from the store on demand."""
+
+    def __init__(self, config: LoadedRun, store: Store) -> None:
+        self.config = config
+        self.store = store
+        self._cells: dict[int, Cell] = {}
+        self._lock = threading.Lock()
+
+    # -- creating and loading -----------------------------------------------------------------
+    def _spec(self, body: CellCreate) -> dict[str, Any]:
+        cfg = self.config
+        search = body.search or (cfg.config.searches[0] if cfg.config.searches else None)
+        spec: dict[str, Any] = {
+            "search": (search or PluginSpec(name="ho")).model_dump(exclude_none=True),
+            "solver": (body.solver or cfg.config.solver).model_dump(exclude_none=True),
+            "seed": body.seed,
+            "domain": None,
+            "problem": None,
+        }
+        if body.problem is not None or body.domain is not None:
+            if body.domain is not None:
+                spec["domain"] = body.domain.model_dump(exclude_none=True)
+            if body.problem is not None:
+                spec["problem"] = body.problem.model_dump(exclude_none=True)
+            return spec
+        if cfg.config.domain is not None:
+            spec["domain"] = cfg.config.domain.model_dump(exclude_none=True)
+        if cfg.problem_path is not None:
+            spec["problem"] = dump_problem(load_instance(cfg.problem_path))
+        return spec
+
+    def create(self, body: CellCreate) -> int:
+        """A new cell; its id. Nothing is stored when the request is invalid."""
+        spec = self._spec(body)
+        plugins = _build(spec)
+        cell_id = self.store.add_cell(spec)
+        created = self.store.cell(cell_id)
+        assert created is not None
+        cell = self._cell(cell_id, created[0], spec, plugins)
+        with self._lock:
+            self._cells[cell_id] = cell
+        return cell_id
+
+    def _cell(self, cell_id: int, created: str, spec: dict[str, Any], p: _Plugins) -> Cell:
+        return Cell(
+            cell_id,
+            created,
+            spec,
+            p.problem,
+            p.domain,
+            p.solver,
+            p.search,
+            p.schedule_solver,
+            State.initial(p.problem),
+        )
+
+    def get(self, cell_id: int) -> Cell:
+        """A cell by id (loaded from the store on first use); :class:`UnknownCell` if none."""
+        with self._lock:
+            cell = self._cells.get(cell_id)
+            if cell is None:
+                cell = self._load(cell_id)
+                self._cells[cell_id] = cell
+            return cell
+
+    def _load(self, cell_id: int) -> Cell:
+        row = self.store.cell(cell_id)
+        if row is None:
+            raise UnknownCell(f"no cell {cell_id}")
+        created, spec = row
+        cell = self._cell(cell_id, created, spec, _build(spec))
+        snap = self.store.snapshot(cell_id)
+        if snap is not None:
+            try:
+                cell.domain, cell.solver, cell.search = pickle.loads(snap[1])
+            except Exception as err:  # a database written by another version: start afresh
+                log.warning("cell %d: search snapshot unreadable (%s); fresh search", cell_id, err)
+        state = cell.state
+        for body, received in self.store.events(cell_id):
+            state = apply_event(state, EventIn.model_validate(body), cell.domain)
+            cell.events.append((body, received))
+        cell.state = state
+        cell.decisions = self.store.decisions(cell_id)
+        return cell
+
+    def summaries(self) -> list[dict[str, Any]]:
+        """Every stored cell, in id order."""
+        out = []
+        for cell_id, created, spec, n in self.store.cells():
+            problem = spec.get("problem") or {}
+            name = problem.get("name") or (spec.get("domain") or {}).get("name", "")
+            out.append({"id": cell_id, "problem": name, "seq": n, "created": created})
+        return out
+
+    # -- events -------------------------------------------------------------------------------
+    def post_event(self, cell_id: int, event: EventIn) -> dict[str, Any]:
+        """Apply, store, then acknowledge an event; a refused one changes nothing."""
+        cell = self.get(cell_id)
+        with cell.lock:
+            before = cell.state
+            try:
+                state = apply_event(before, event, cell.domain)
+            except EventRefused:
+                raise
+            except HindschedError as err:
+                raise EventRefused(str(err), 422) from None
+            body = event.model_dump(exclude_none=True)
+            seq = cell.seq + 1
+            received = self.store.add_event(cell_id, seq, body)
+            cell.events.append((body, received))
+            cell.state = state
+        known = set(before.problem.task_index)
+        added = [t.id for t in state.problem.tasks if t.id not in known]
+        return {"cell": cell_id, "seq": seq, "time": state.time, "added_tasks": added}
+
+    def events(self, cell_id: int) -> list[dict[str, Any]]:
+        """The cell's event log."""
+        cell = self.get(cell_id)
+        with cell.lock:
+            items = list(cell.events)
+        return [{"seq": n + 1, **body, "received": r} for n, (body, r) in enumerate(items)]
+
+    # -- decisions ----------------------------------------------------------------------------
+    def next_action(self, cell_id: int, budget_s: float | None) -> dict[str, Any]:
+        """The joint action to start now (decided once per state, then stored)."""
+        cell = self.get(cell_id)
+        with cell.plan_lock:
+            with cell.lock:
+                state, seq = cell.state, cell.seq
+            stored = cell.decisions.get(seq)
+            if stored is not None:
+                return {"cell": cell_id, **stored}
+            idle = self._nothing_to_decide(state, seq, budget_s)
+            if idle is not None:
+                return {"cell": cell_id, **idle}
+            with _budget(cell.search, budget_s):
+                decision = cell.search.decide(state, cell.domain, cell.solver)
+            record = decision_record(decision, state, seq, budget_s)
+            self.store.add_decision(cell_id, seq, record, self._snapshot(cell))
+            cell.decisions[seq] = record
+        return {"cell": cell_id, **record}
+
+    @staticmethod
+    def _nothing_to_decide(state: State, seq: int, budget_s: float | None) -> dict | None:
+        if can_assign(state):
+            return None
+        done = state.is_goal
+        return {
+            "seq": seq,
+            "time": state.time,
+            "assignments": [],
+            "expected_makespan": state.time if done else None,
+            "alternatives": [],
+            "reason": "every task is done"
+            if done
+            else "no idle agent can start a ready task: wait for the next end",
+            "budget_s": budget_s,
+            "wall_time_s": 0.0,
+            "stats": {},
+        }
+
+    @staticmethod
+    def _snapshot(cell: Cell) -> bytes | None:
+        try:
+            return pickle.dumps((cell.domain, cell.solver, cell.search), protocol=5)
+        except Exception as err:  # e.g. a search holding worker processes
+            log.warning("cell %d: search not snapshotted (%s)", cell.id, err)
+            return None
+
+    # -- views --------------------------------------------------------------------------------
+    def state(self, cell_id: int) -> dict[str, Any]:
+        """The cell's state, in the keys of a ``plan --state`` file and more."""
+        cell = self.get(cell_id)
+        with cell.lock:
+            state, seq = cell.state, cell.seq
+        done, running = [], []
+        for task, ts in state.history():
+            if ts.phase is Phase.DONE:
+                done.append(
+                    {"task": task, "agent": ts.agent, "start": ts.start, "end": ts.end}
+                    | {"outcome": ts.outcome}
+                )
+            else:
+                running.append({"task": task, "agent": ts.agent, "start": ts.start})
+        last = max(cell.decisions) if cell.decisions else None
+        return {
+            "id": cell_id,
+            "problem": state.problem.name,
+            "time": state.time,
+            "seq": seq,
+            "done": sorted(done, key=lambda d: (d["end"], d["task"])),
+            "running": sorted(running, key=lambda r: (r["start"], r["task"])),
+            "idle_agents": list(state.idle_agents),
+            "ready": list(state.ready),
+            "pending": list(state.pending),
+            "complete": state.is_goal,
+            "search": cell.spec["search"].get("label") or cell.spec["search"]["name"],
+            "solver": cell.spec["solver"]["name"],
+            "last_decision": None if last is None else {"cell": cell_id, **cell.decisions[last]},
+        }
+
+    def schedule(self, cell_id: int) -> dict[str, Any]:
+        """Executed, running and planned tasks (see :class:`ScheduleOut`)."""
+        cell = self.get(cell_id)
+        with cell.schedule_lock:
+            with cell.lock:
+                state, seq = cell.state, cell.seq
+            decision = cell.decisions.get(seq)
+            key = (seq, decision is not None)
+            if cell.schedule_cache is not None and cell.schedule_cache[0] == key:
+                return cell.schedule_cache[1]
+            out = self._schedule(cell, state, seq, decision)
+            cell.schedule_cache = (key, out)
+            return out
+
+    def _schedule(
+        self, cell: Cell, state: State, seq: int, decision: dict[str, Any] | None
+    ) -> dict[str, Any]:
+        original = cell.original_tasks
+        problem = state.problem
+        rows: list[dict[str, Any]] = []
+
+        def row(task: str, agent: str, start: int, end: int, phase: str, outcome: Any) -> None:
+            kind = problem.task(task).kind
+            rows.append(
+                {"task": task, "agent": agent, "start": start, "end": end, "phase": phase}
+                | {"outcome": outcome, "kind": kind, "contingency": task not in original}
+            )
+
+        for task, ts in state.history():
+            if ts.phase is Phase.DONE:
+                row(task, str(ts.agent), int(ts.start or 0), int(ts.end or 0), "done", ts.outcome)
+        planned_from = state
+        pairs = [(a["task"], a["agent"]) for a in (decision or {}).get("assignments", [])]
+        if pairs:
+            planned_from = apply_action(state, make_action(pairs))
+        decided = {t for t, _ in pairs}
+        schedule = cell.schedule_solver.solve(determinize(planned_from, cell.domain))
+        by_task = schedule.by_task() if schedule.has_solution else {}
+        for task, agent, start in state.running:
+            a = by_task.get(task)
+            if a is not None:
+                end = a.end + state.time
+            else:
+                best = possible_outcomes(state, cell.domain, task, agent, start)[0]
+                end = start + best.duration
+            row(task, agent, start, end, "running", None)
+        for a in schedule.assignments if schedule.has_solution else ():
+            if a.task in decided or state.of(a.task).phase is Phase.PENDING:
+                row(a.task, a.agent, a.start + state.time, a.end + state.time, "planned", None)
+        makespan = max((r["end"] for r in rows), default=state.time)
+        return {
+            "problem": problem.name,
+            "status": str(schedule.status),
+            "makespan": makespan if schedule.has_solution or state.is_goal else None,
+            "lower_bound": None
+            if schedule.lower_bound is None
+            else schedule.lower_bound + state.time,
+            "solver": schedule.solver,
+            "wall_time_s": round(schedule.wall_time_s, 4),
+            "time": state.time,
+            "seq": seq,
+            "agents": [a.id for a in problem.agents],
+            "assignments": rows,
+        }
