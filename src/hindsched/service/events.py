@@ -80,7 +80,7 @@ def _finish(state: State, e: EventIn, domain: Domain) -> State:
         raise EventRefused(f"{e.task} ends at {e.time}, before it started at {ts.start}")
     duration = e.time - ts.start
     if e.type == "end":
-        if e.failed:
+        if e.failed is not None:
             raise EventRefused("'failed' belongs to a fail event", 422)
         outcome = Outcome(SUCCESS, 1.0, duration)
     else:

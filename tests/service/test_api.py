@@ -1,0 +1,225 @@
+"""The service's API through the test client: cells, events, next actions, refusals."""
+
+from __future__ import annotations
+
+import pytest
+from fastapi.testclient import TestClient
+from service_helpers import CELL, Driver, check_execution, check_planned
+
+from hindsched.core.domain import Domain, Scenario
+from hindsched.core.dynamics import check_action, make_action
+from hindsched.core.plugins import get_plugin
+from hindsched.core.problem_file import dump_problem, read_problem
+from hindsched.core.simulator import simulate
+from hindsched.core.state import State
+from hindsched.service import create_app
+
+SOLVER = {"name": "cpsat", "time_limit_s": 5, "workers": 1, "max_deterministic_time": 0.3}
+HO = {"name": "ho", "exploration_calls": 2, "exploitation_calls": 4}
+
+
+def new_cell(client, **body):
+    r = client.post("/cells", json=body)
+    assert r.status_code == 201, r.text
+    return r.json()["id"]
+
+
+def test_a_cell_from_the_served_config_answers_a_valid_first_action(client):
+    cell = new_cell(client)
+    state = client.get(f"/cells/{cell}").json()
+    assert state["time"] == 0 and state["done"] == [] and state["running"] == []
+    assert state["search"] == "ho" and state["solver"] == "cpsat"
+    nxt = client.get(f"/cells/{cell}/next").json()
+    assert nxt["time"] == 0 and nxt["seq"] == 0 and nxt["assignments"]
+    problem = read_problem(CELL)
+    pairs = [(a["task"], a["agent"]) for a in nxt["assignments"]]
+    check_action(State.initial(problem), make_action(pairs))  # raises if invalid
+    assert nxt["alternatives"][0]["expected_makespan"] == pytest.approx(nxt["expected_makespan"])
+    # asked again, the same decision (taken once per state)
+    assert client.get(f"/cells/{cell}/next").json() == nxt
+
+
+def test_the_planned_schedule_is_valid_and_starts_with_the_decision(client):
+    cell = new_cell(client)
+    nxt = client.get(f"/cells/{cell}/next").json()
+    schedule = client.get(f"/cells/{cell}/schedule").json()
+    planned_now = {
+        (r["task"], r["agent"])
+        for r in schedule["assignments"]
+        if r["phase"] == "planned" and r["start"] == 0
+    }
+    assert {(a["task"], a["agent"]) for a in nxt["assignments"]} <= planned_now
+    problem = read_problem(CELL)
+    assert check_planned(schedule, State.initial(problem), Domain()) == []
+    assert schedule["makespan"] == max(r["end"] for r in schedule["assignments"])
+
+
+@pytest.mark.parametrize("search", [{"name": "reactive"}, HO])
+def test_a_run_through_the_api_is_the_simulators_run(client, search):
+    """Same problem, search, seed and scenario: the service decides as the simulator does
+    (ho keeps its tree between decisions in both)."""
+    problem = read_problem(CELL)
+    domain = Domain()
+    for seed in (1, 4):
+        cell = new_cell(client, problem=dump_problem(problem), search=search, solver=SOLVER)
+        ours = Driver(client, cell, problem, domain, seed).run()
+        assert check_execution(ours) == []
+        name = search["name"]
+        options = {k: v for k, v in search.items() if k != "name"}
+        theirs = simulate(
+            problem,
+            Domain(),
+            get_plugin("search", name)(options),
+            get_plugin("solver", "cpsat")({k: v for k, v in SOLVER.items() if k != "name"}),
+            Scenario(seed),
+        )
+        assert [(e.task, e.agent, e.start, e.end) for e in ours.schedule] == [
+            (e.task, e.agent, e.start, e.end) for e in theirs.schedule
+        ]
+        state = client.get(f"/cells/{cell}").json()
+        assert state["complete"] and state["time"] == theirs.makespan
+        done = client.get(f"/cells/{cell}/next").json()
+        assert done["assignments"] == [] and done["reason"] == "every task is done"
+
+
+def test_a_failure_adds_contingency_tasks_shown_in_the_schedule(client):
+    cell = new_cell(client)
+    post = lambda e: client.post(f"/cells/{cell}/events", json=e)  # noqa: E731
+    assert post({"type": "start", "task": "battery.pick", "agent": "R2", "time": 0}).status_code
+    post({"type": "end", "task": "battery.pick", "agent": "R2", "time": 8})
+    post({"type": "start", "task": "battery.insert", "agent": "R2", "time": 8})
+    r = post({"type": "fail", "task": "battery.insert", "agent": "R2", "time": 22})
+    assert r.status_code == 201 and r.json()["added_tasks"] == ["battery.insert/redo"]
+    state = client.get(f"/cells/{cell}").json()
+    assert {"task": "battery.insert", "agent": "R2", "start": 8, "end": 22} | {
+        "outcome": "failure"
+    } in state["done"]
+    assert "battery.insert/redo" in state["ready"]
+    rows = {r["task"]: r for r in client.get(f"/cells/{cell}/schedule").json()["assignments"]}
+    assert rows["battery.insert"]["outcome"] == "failure"
+    assert rows["battery.insert/redo"]["contingency"] and rows["battery.insert/redo"]["phase"]
+
+
+def test_a_cell_from_a_domain_with_its_own_search(client):
+    cell = new_cell(
+        client,
+        domain={"name": "incapacitated", "assemblies": 1, "seed": 3},
+        search={"name": "reactive"},
+        seed=5,
+    )
+    state = client.get(f"/cells/{cell}").json()
+    assert state["search"] == "reactive" and len(state["pending"]) == 26
+    assert client.get("/cells").json()[-1]["id"] == cell
+
+
+@pytest.mark.parametrize(
+    ("body", "status", "words"),
+    [
+        ({"search": {"name": "nope"}}, 422, "nope"),
+        ({"search": {"name": "ho", "exploration_calls": -1}}, 422, "exploration_calls"),
+        ({"solver": {"name": "cpsat", "bogus": 1}}, 422, "bogus"),
+        ({"domain": {"name": "incapacitated", "tasks": 1000}}, 422, ""),
+        ({"problem": {"agents": [], "tasks": []}}, 422, "agents"),
+        (
+            {"problem": {"agents": [{"id": "R"}], "tasks": [{"id": "a", "durations": {"X": 1}}]}},
+            422,
+            "X",
+        ),
+        ({"unknown": 1}, 422, "unknown"),
+    ],
+)
+def test_a_bad_cell_is_refused_in_one_line_and_not_stored(client, body, status, words):
+    r = client.post("/cells", json=body)
+    assert r.status_code == status, r.text
+    detail = r.json()["detail"]
+    assert isinstance(detail, str) and "\n" not in detail and words in detail
+    assert client.get("/cells").json() == []
+
+
+BAD_EVENTS = [
+    ({"type": "start", "task": "nope", "agent": "R1", "time": 0}, 422, "unknown task"),
+    ({"type": "start", "task": "frame.place", "agent": "R9", "time": 0}, 422, "unknown agent"),
+    ({"type": "start", "task": "harness.route", "agent": "R1", "time": 5}, 422, "cannot do"),
+    ({"type": "start", "task": "panel.glue", "agent": "R1", "time": 5}, 409, "already runs"),
+    ({"type": "start", "task": "frame.place", "agent": "H1", "time": 5}, 409, "already runs"),
+    ({"type": "start", "task": "merge", "agent": "R2", "time": 5}, 409, "predecessor"),
+    ({"type": "end", "task": "frame.place", "agent": "R1", "time": 2}, 409, "before"),
+    ({"type": "end", "task": "panel.glue", "agent": "R1", "time": 9}, 409, "not started"),
+    ({"type": "end", "task": "frame.place", "agent": "R2", "time": 9}, 409, "runs on R1"),
+    ({"type": "end", "task": "frame.place", "agent": "R1", "time": -1}, 422, "time"),
+    ({"type": "begin", "task": "frame.place", "agent": "R1", "time": 9}, 422, "type"),
+    ({"type": "end", "task": "frame.place", "agent": "R1"}, 422, "time"),
+    ({"type": "end", "task": "frame.place", "agent": "R1", "time": 9, "x": 1}, 422, "unknown"),
+    ({"type": "end", "task": "frame.place", "agent": "R1", "time": 9, "failed": []}, 422, "fail"),
+]
+
+
+@pytest.mark.parametrize(("event", "status", "words"), BAD_EVENTS)
+def test_a_contradicting_event_is_refused_and_changes_nothing(client, event, status, words):
+    cell = new_cell(client)
+    ok = client.post(
+        f"/cells/{cell}/events",
+        json={"type": "start", "task": "frame.place", "agent": "R1", "time": 4},
+    )
+    assert ok.status_code == 201
+    before = client.get(f"/cells/{cell}").json()
+    r = client.post(f"/cells/{cell}/events", json=event)
+    assert r.status_code == status, r.text
+    detail = r.json()["detail"]
+    assert isinstance(detail, str) and "\n" not in detail and words in detail, detail
+    assert client.get(f"/cells/{cell}").json() == before
+    assert len(client.get(f"/cells/{cell}/events").json()) == 1
+
+
+def test_malformed_json_and_unknown_cells_are_4xx(client):
+    cell = new_cell(client)
+    r = client.post(
+        f"/cells/{cell}/events",
+        content=b'{"type": "start",',
+        headers={"content-type": "application/json"},
+    )
+    assert r.status_code == 422 and "JSON" in r.json()["detail"]
+    for method, path in [
+        ("get", "/cells/99"),
+        ("get", "/cells/99/next"),
+        ("get", "/cells/99/schedule"),
+        ("get", "/cells/99/view"),
+        ("get", "/cells/99/events"),
+        ("post", "/cells/99/events"),
+    ]:
+        kwargs = {"json": {"type": "start", "task": "a", "agent": "b", "time": 0}}
+        r = getattr(client, method)(path, **(kwargs if method == "post" else {}))
+        assert r.status_code == 404 and r.json()["detail"] == "no cell 99"
+    assert client.get("/cells/x").status_code == 422
+    assert client.get(f"/cells/{cell}/next?budget_s=-1").status_code == 422
+
+
+def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path, config):
+    """Events are replayed and the search's snapshot restored: after a restart the next
+    decision equals the one an uninterrupted server gives (ho keeps its tree)."""
+
+    def drive(client, cell, upto):
+        d = Driver(client, cell, read_problem(CELL), Domain(), seed=2)
+        for _ in range(upto):
+            d.step()
+        return d
+
+    with TestClient(create_app(config, tmp_path / "a.sqlite")) as c:
+        cell = new_cell(c)
+        drive(c, cell, 3)
+        reference_state = c.get(f"/cells/{cell}").json()
+        reference = c.get(f"/cells/{cell}/next").json()
+    with TestClient(create_app(config, tmp_path / "b.sqlite")) as c:
+        cell = new_cell(c)
+        drive(c, cell, 3)
+        before = c.get(f"/cells/{cell}").json()
+        events = c.get(f"/cells/{cell}/events").json()
+    with TestClient(create_app(config, tmp_path / "b.sqlite")) as c:
+        assert c.get(f"/cells/{cell}").json() == before
+        strip = lambda s: {k: v for k, v in s.items() if k != "last_decision"}  # noqa: E731
+        assert strip(before) == strip(reference_state)
+        assert c.get(f"/cells/{cell}/events").json() == events
+        again = c.get(f"/cells/{cell}/next").json()
+    assert again["assignments"] == reference["assignments"]
+    assert again["expected_makespan"] == reference["expected_makespan"]
+    assert again["stats"] == reference["stats"]
