@@ -105,4 +105,72 @@ def check_planned(schedule: dict[str, Any], state: State, domain: Domain) -> lis
     return check_schedule(determinize(s, domain), sched)
 
 
-__all__ = ["CELL", "CONFIG", "ROOT", "Driver", "check_execution", "check_planned", "write_config"]
+__all__ = [
+    "CELL",
+    "CONFIG",
+    "ROOT",
+    "Driver",
+    "Server",
+    "check_execution",
+    "check_planned",
+    "write_config",
+]
+
+
+class Server:
+    """``hindsched serve`` as a process on 127.0.0.1 (a free port), for crash, load and
+    browser tests; stopped by :meth:`kill` (SIGKILL) or :meth:`stop`."""
+
+    def __init__(self, config: Path, db: Path, startup_s: float = 60.0) -> None:
+        import os
+        import subprocess
+        import sys
+        import time
+
+        env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+        args = ["serve", str(config), "--port", "0", "--db", str(db), "--log-level", "warning"]
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "hindsched", *args],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=env,
+        )
+        began = time.monotonic()
+        assert self.proc.stdout is not None
+        line = self.proc.stdout.readline()  # the address line, printed once bound
+        if "http://" not in line:
+            self.proc.kill()
+            raise AssertionError(f"server did not start: {line!r} {self.proc.stderr.read()}")
+        self.url = line.split("http://", 1)[1].split()[0]
+        self.url = "http://" + self.url
+        self.started_s = time.monotonic() - began
+
+    def client(self) -> Any:
+        import httpx
+
+        return httpx.Client(base_url=self.url, timeout=120)
+
+    def kill(self) -> None:
+        """``kill -9``."""
+        self.proc.kill()
+        self.proc.wait(30)
+        self._close()
+
+    def stop(self) -> None:
+        """Ctrl-C: a graceful stop."""
+        import signal
+
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(20)
+            except Exception:
+                self.proc.kill()
+                self.proc.wait(10)
+        self._close()
+
+    def _close(self) -> None:
+        for stream in (self.proc.stdout, self.proc.stderr):
+            if stream is not None:
+                stream.close()
