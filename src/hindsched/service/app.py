@@ -30,6 +30,7 @@ from hindsched.service.models import (
     CellCreated,
     CellState,
     CellSummary,
+    ErrorOut,
     EventIn,
     EventOut,
     NextAction,
@@ -42,9 +43,12 @@ __all__ = ["create_app"]
 STATIC = resources.files("hindsched.service") / "static"
 
 _ERRORS: dict[int | str, dict[str, Any]] = {
-    404: {"description": "no such cell"},
-    409: {"description": "the event contradicts the cell"},
-    422: {"description": "a malformed request, or one naming what the cell does not have"},
+    404: {"model": ErrorOut, "description": "no such cell"},
+    409: {"model": ErrorOut, "description": "the event contradicts the cell"},
+    422: {
+        "model": ErrorOut,
+        "description": "a malformed request, or one naming what the cell does not have",
+    },
 }
 
 
@@ -124,7 +128,7 @@ def _routes(app: FastAPI) -> None:
         configuration's search, solver, problem or domain)."""
         return {"id": cells.create(body)}
 
-    @app.get("/cells", response_model=list[CellSummary])
+    @app.get("/cells", response_model=list[CellSummary], responses=_ERRORS)
     def list_cells(cells: CellsDep) -> list[dict[str, Any]]:
         """Every cell the service keeps."""
         return cells.summaries()

@@ -24,6 +24,7 @@ __all__ = [
     "CellCreated",
     "CellState",
     "CellSummary",
+    "ErrorOut",
     "EventIn",
     "EventOut",
     "NextAction",
@@ -35,6 +36,12 @@ __all__ = [
 
 class _In(BaseModel):
     model_config = ConfigDict(extra="forbid")
+
+
+class ErrorOut(BaseModel):
+    """A refused request: why, in one line."""
+
+    detail: str = Field(description="what is wrong, in one line")
 
 
 class ProblemFile(_ProblemIn):
