@@ -227,7 +227,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 def cmd_serve(args: argparse.Namespace) -> int:
     from hindsched.service.server import serve
 
-    return serve(args.config, args.host, args.port, args.db, args.log_level)
+    return serve(args.config, args.host, args.port, args.db, args.log_level, args.synchronous)
 
 
 def _option_pairs(pairs: Sequence[str]) -> dict[str, Any]:
@@ -359,6 +359,13 @@ def build_parser() -> argparse.ArgumentParser:
         choices=("critical", "error", "warning", "info", "debug"),
         default="info",
         help="server log level (default: info)",
+    )
+    p.add_argument(
+        "--synchronous",
+        choices=("normal", "full"),
+        default="normal",
+        help="SQLite sync: normal survives a killed server, full a power cut too (an fsync "
+        "per event)",
     )
     p.set_defaults(run=cmd_serve)
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sqlite3
+
 import pytest
 from fastapi.testclient import TestClient
 from service_helpers import CELL, Driver, check_execution, check_planned
@@ -194,9 +196,12 @@ def test_malformed_json_and_unknown_cells_are_4xx(client):
     assert client.get(f"/cells/{cell}/next?budget_s=-1").status_code == 422
 
 
-def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path, config):
+@pytest.mark.parametrize("lost", [False, True])
+def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path, config, lost):
     """Events are replayed and the search's snapshot restored: after a restart the next
-    decision equals the one an uninterrupted server gives (ho keeps its tree)."""
+    decision equals the one an uninterrupted server gives (ho keeps its tree). ``lost``:
+    the server died before writing its last snapshot; the decisions after the one before
+    are taken again."""
 
     def drive(client, cell, upto):
         d = Driver(client, cell, read_problem(CELL), Domain(), seed=2)
@@ -214,6 +219,11 @@ def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path,
         drive(c, cell, 3)
         before = c.get(f"/cells/{cell}").json()
         events = c.get(f"/cells/{cell}/events").json()
+    if lost:
+        with sqlite3.connect(tmp_path / "b.sqlite") as db:
+            (seq,) = db.execute("SELECT seq FROM snapshots").fetchone()
+            assert seq == before["last_decision"]["seq"] and seq > 0
+            db.execute("DELETE FROM snapshots")  # died before any snapshot was written
     with TestClient(create_app(config, tmp_path / "b.sqlite")) as c:
         assert c.get(f"/cells/{cell}").json() == before
         strip = lambda s: {k: v for k, v in s.items() if k != "last_decision"}  # noqa: E731

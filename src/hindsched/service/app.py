@@ -61,17 +61,22 @@ def _one_line(err: RequestValidationError) -> str:
     return "; ".join(parts).replace("\n", " ")
 
 
-def create_app(config: str | Path | LoadedRun, db_path: str | Path) -> FastAPI:
-    """The service for a run configuration (the cells' defaults), storing in ``db_path``."""
+def create_app(
+    config: str | Path | LoadedRun, db_path: str | Path, synchronous: str = "normal"
+) -> FastAPI:
+    """The service for a run configuration (the cells' defaults), storing in ``db_path``
+    (``synchronous``: ``normal`` survives a killed server, ``full`` a power cut too)."""
     loaded = config if isinstance(config, LoadedRun) else load_run_config(config)
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-        store = Store(db_path)
-        app.state.cells = Cells(loaded, store)
+        store = Store(db_path, synchronous)
+        cells = Cells(loaded, store)
+        app.state.cells = cells
         try:
             yield
         finally:
+            cells.close()
             store.close()
 
     app = FastAPI(

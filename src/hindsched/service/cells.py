@@ -2,11 +2,14 @@
 
 The search object lives as long as the cell, so a search that keeps its tree
 between decisions (``ho``'s ``reuse_tree``) keeps it here too. A decision is
-taken once per state (the same request again gets the stored answer); after it,
-domain, solver and search are pickled together into the store, so that after a
-restart the cell's search is the one the running server had and the next
-decision is the one it would have made (with call budgets, searches are
-deterministic; a wall-clock ``budget_s`` is not). Cells are loaded from the store
+taken once per state (the same request again gets the stored answer) and stored
+before the reply; then, off the reply's path but before the cell's next
+decision, domain, solver and search are pickled together into the store. A
+restarted cell restores that snapshot and re-takes any decision stored after it
+(a crash in between), so its search is the one the running server had and the
+next decision is the one it would have made. (With call budgets, searches are
+deterministic; a decision under a wall-clock ``budget_s`` is not, and only its
+stored answer is exact.) Cells are loaded from the store
 lazily, on their first request, so a restart answers at once however many cells
 there are.
 """
@@ -179,6 +182,12 @@ class Cells:
         self.store = store
         self._cells: dict[int, Cell] = {}
         self._lock = threading.Lock()
+        self._snapshots: list[threading.Thread] = []
+
+    def close(self) -> None:
+        """Wait for the snapshots still being written."""
+        for thread in list(self._snapshots):
+            thread.join()
 
     # -- creating and loading -----------------------------------------------------------------
     def _spec(self, body: CellCreate) -> dict[str, Any]:
@@ -244,17 +253,28 @@ class Cells:
         created, spec = row
         cell = self._cell(cell_id, created, spec, _build(spec))
         snap = self.store.snapshot(cell_id)
+        since = -1
         if snap is not None:
             try:
                 cell.domain, cell.solver, cell.search = pickle.loads(snap[1])
+                since = snap[0]
             except Exception as err:  # a database written by another version: start afresh
                 log.warning("cell %d: search snapshot unreadable (%s); fresh search", cell_id, err)
+        cell.decisions = self.store.decisions(cell_id)
+        redo = {n for n in cell.decisions if n > since}
         state = cell.state
-        for body, received in self.store.events(cell_id):
+        stored: list[Any] = [*self.store.events(cell_id), (None, "")]
+        for n, (body, received) in enumerate(stored):
+            if n in redo:  # taken after the last snapshot: take it again, as then
+                with _budget(cell.search, cell.decisions[n]["budget_s"]):
+                    cell.search.decide(state, cell.domain, cell.solver)
+            if body is None:
+                break
             state = apply_event(state, EventIn.model_validate(body), cell.domain)
             cell.events.append((body, received))
         cell.state = state
-        cell.decisions = self.store.decisions(cell_id)
+        if redo:
+            self.store.set_snapshot(cell_id, max(redo), self._pickle(cell))
         return cell
 
     def summaries(self) -> list[dict[str, Any]]:
@@ -298,21 +318,47 @@ class Cells:
     def next_action(self, cell_id: int, budget_s: float | None) -> dict[str, Any]:
         """The joint action to start now (decided once per state, then stored)."""
         cell = self.get(cell_id)
-        with cell.plan_lock:
+        cell.plan_lock.acquire()
+        try:
             with cell.lock:
                 state, seq = cell.state, cell.seq
             stored = cell.decisions.get(seq)
             if stored is not None:
+                cell.plan_lock.release()
                 return {"cell": cell_id, **stored}
             idle = self._nothing_to_decide(state, seq, budget_s)
             if idle is not None:
+                cell.plan_lock.release()
                 return {"cell": cell_id, **idle}
             with _budget(cell.search, budget_s):
                 decision = cell.search.decide(state, cell.domain, cell.solver)
             record = decision_record(decision, state, seq, budget_s)
-            self.store.add_decision(cell_id, seq, record, self._snapshot(cell))
+            self.store.add_decision(cell_id, seq, record)
             cell.decisions[seq] = record
+        except BaseException:
+            cell.plan_lock.release()
+            raise
+        # the snapshot thread releases the plan lock: the next decision waits for it
+        thread = threading.Thread(target=self._snapshot, args=(cell, seq), daemon=True)
+        self._snapshots = [t for t in self._snapshots if t.is_alive()] + [thread]
+        thread.start()
         return {"cell": cell_id, **record}
+
+    def _snapshot(self, cell: Cell, seq: int) -> None:
+        try:
+            self.store.set_snapshot(cell.id, seq, self._pickle(cell))
+        except Exception as err:
+            log.warning("cell %d: snapshot after decision %d not stored (%s)", cell.id, seq, err)
+        finally:
+            cell.plan_lock.release()
+
+    @staticmethod
+    def _pickle(cell: Cell) -> bytes | None:
+        try:
+            return pickle.dumps((cell.domain, cell.solver, cell.search), protocol=5)
+        except Exception as err:  # e.g. a search holding worker processes
+            log.warning("cell %d: search not snapshotted (%s)", cell.id, err)
+            return None
 
     @staticmethod
     def _nothing_to_decide(state: State, seq: int, budget_s: float | None) -> dict | None:
@@ -332,14 +378,6 @@ class Cells:
             "wall_time_s": 0.0,
             "stats": {},
         }
-
-    @staticmethod
-    def _snapshot(cell: Cell) -> bytes | None:
-        try:
-            return pickle.dumps((cell.domain, cell.solver, cell.search), protocol=5)
-        except Exception as err:  # e.g. a search holding worker processes
-            log.warning("cell %d: search not snapshotted (%s)", cell.id, err)
-            return None
 
     # -- views --------------------------------------------------------------------------------
     def state(self, cell_id: int) -> dict[str, Any]:

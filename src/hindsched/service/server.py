@@ -38,17 +38,24 @@ def _bind(host: str, port: int) -> socket.socket:
     return sock
 
 
-def serve(config: str, host: str, port: int, db: str, log_level: str = "info") -> int:
+def serve(
+    config: str,
+    host: str,
+    port: int,
+    db: str,
+    log_level: str = "info",
+    synchronous: str = "normal",
+) -> int:
     """Serve until interrupted; the exit status."""
     import uvicorn
 
     from hindsched.service.app import create_app
 
     loaded = load_run_config(config)
-    Store(Path(db)).close()  # refuse an unusable database before listening
+    Store(Path(db), synchronous).close()  # refuse an unusable database before listening
     sock = _bind(host, port)
     bound_host, bound_port = sock.getsockname()[:2]
-    app = create_app(loaded, db)
+    app = create_app(loaded, db, synchronous)
     server = uvicorn.Server(uvicorn.Config(app, log_level=log_level, timeout_graceful_shutdown=5))
     print(f"hindsched: serving {config} on http://{bound_host}:{bound_port} (db {db})", flush=True)
     server.run(sockets=[sock])

@@ -1,11 +1,14 @@
 """SQLite persistence of cells, their events, decisions and search snapshots (WAL mode).
 
-Each acknowledged write is one transaction committed before the reply, with
-``synchronous=FULL``: a ``kill -9`` (or a power cut) after the reply loses
-nothing. Events are the truth: a cell's state is rebuilt by replaying them.
-A decision is stored with the search's snapshot after it (a pickle of domain,
-solver and search taken together, so the search's kept tree survives a restart
-and the next decision is the one the running server would have made).
+Each acknowledged write is one transaction committed before the reply. In WAL
+mode with ``synchronous=NORMAL`` (the default) a committed transaction survives
+the server's ``kill -9`` (it is in the WAL, which the OS writes out) but perhaps
+not a power cut; ``synchronous=FULL`` survives that too, at an fsync per write
+(6 ms on this project's machine against 0.1 ms). Events are the truth: a cell's
+state is rebuilt by replaying them. Decisions are kept with the state (event
+count) they answered, and the latest snapshot of each cell's search (a pickle of
+domain, solver and search taken together, so the search's kept tree survives a
+restart).
 """
 
 from __future__ import annotations
@@ -47,12 +50,14 @@ def _now() -> str:
 class Store:
     """One SQLite database; every method is one transaction, safe from any thread."""
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, synchronous: str = "normal") -> None:
         self.path = Path(path)
+        if synchronous not in ("normal", "full"):
+            raise InputError(f"synchronous must be normal or full, got {synchronous!r}")
         try:
             self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
             self._db.execute("PRAGMA journal_mode=WAL")
-            self._db.execute("PRAGMA synchronous=FULL")
+            self._db.execute(f"PRAGMA synchronous={synchronous.upper()}")
             self._db.execute("PRAGMA foreign_keys=ON")
             self._db.executescript(_SCHEMA)
             row = self._db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
@@ -101,15 +106,17 @@ class Store:
             )
         return received
 
-    def add_decision(
-        self, cell: int, seq: int, decision: dict[str, Any], snapshot: bytes | None
-    ) -> None:
-        """Store the decision taken after ``seq`` events and the search's snapshot after it."""
+    def add_decision(self, cell: int, seq: int, decision: dict[str, Any]) -> None:
+        """Store the decision taken after ``seq`` events."""
         with self._tx() as db:
             db.execute(
                 "INSERT OR REPLACE INTO decisions (cell, seq, body) VALUES (?, ?, ?)",
                 (cell, seq, json.dumps(decision)),
             )
+
+    def set_snapshot(self, cell: int, seq: int, snapshot: bytes | None) -> None:
+        """Keep the search's snapshot after the decision at ``seq`` (None: forget it)."""
+        with self._tx() as db:
             if snapshot is None:
                 db.execute("DELETE FROM snapshots WHERE cell = ?", (cell,))
             else:

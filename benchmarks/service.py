@@ -1,0 +1,277 @@
+"""Benchmark of the planning service (issue 14): next-action latency, event rate, restart.
+
+Starts ``hindsched serve`` as a process on 127.0.0.1 (a free port) and, per size
+(incapacitated domain, 26 and 52 tasks), drives cells like a cell controller
+through seeded scenarios (common random numbers): at every decision epoch one
+``GET /next`` (the first with ``--first-budget``, the rest with ``--budget``),
+a ``start`` per assignment, an ``end`` or ``fail`` per task ending at the next
+epoch. It measures
+
+- next-action latency on a warm cell (every request after a cell's first), median
+  and 90th percentile, and the first decision's latency against its budget;
+- event posts per second (one client posting the run's events back to back, on
+  fresh cells, and four clients at once);
+- after ``kill -9``: seconds from restarting the process to its first answer, and
+  whether every cell's state and event log are as before (nothing lost).
+
+Latencies are wall clock as the client sees them, so they depend on the machine's
+load (say so when reporting). Numbers are printed and written as JSON, never asserted.
+
+    python benchmarks/service.py --output /work/out/service/bench.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import httpx
+
+from hindsched.core.domain import Outcome, Scenario
+from hindsched.core.dynamics import Event, apply_action, complete, make_action
+from hindsched.core.plugins import get_plugin
+from hindsched.core.state import State
+
+ROOT = Path(__file__).resolve().parents[1]
+
+CONFIG = """\
+# the service benchmark: ho as configured for the paper's study (20/40 calls), its wall-clock
+# budget per decision given by each request's budget_s
+domain: {{name: incapacitated, assemblies: 1, seed: {seed}}}
+solver: {{name: cpsat, time_limit_s: 10, workers: 1, max_deterministic_time: {det}}}
+searches:
+  - {{name: ho, exploration_calls: 20, exploitation_calls: 40}}
+"""
+
+
+class Server:
+    """``hindsched serve`` as a child process."""
+
+    def __init__(self, config: Path, db: Path, synchronous: str = "normal") -> None:
+        env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+        args = ["serve", str(config), "--port", "0", "--db", str(db), "--log-level", "warning"]
+        args += ["--synchronous", synchronous]
+        self.began = time.perf_counter()
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "hindsched", *args],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            text=True,
+            env=env,
+        )
+        assert self.proc.stdout is not None
+        line = self.proc.stdout.readline()
+        if "http://" not in line:
+            self.proc.kill()
+            raise SystemExit(f"benchmarks/service.py: the server did not start: {line!r}")
+        self.url = "http://" + line.split("http://", 1)[1].split()[0]
+
+    def kill(self) -> None:
+        self.proc.kill()
+        self.proc.wait(30)
+
+
+class Controller:
+    """A cell controller running one scenario through a cell (the simulator's loop)."""
+
+    def __init__(self, client: httpx.Client, cell: int, problem: Any, domain: Any, seed: int):
+        self.c, self.cell, self.domain = client, cell, domain
+        self.scenario = Scenario(seed)
+        self.state = State.initial(problem)
+        self.truth: dict[str, Outcome] = {}
+        self.next_s: list[float] = []
+        self.decide_s: list[float] = []
+        self.post_s: list[float] = []
+        self.events: list[dict[str, Any]] = []
+
+    def post(self, event: dict[str, Any]) -> None:
+        began = time.perf_counter()
+        r = self.c.post(f"/cells/{self.cell}/events", json=event)
+        self.post_s.append(time.perf_counter() - began)
+        if r.status_code != 201:
+            raise SystemExit(f"benchmarks/service.py: event refused: {r.text}")
+        self.events.append(event)
+
+    def step(self, budget_s: float) -> None:
+        began = time.perf_counter()
+        r = self.c.get(f"/cells/{self.cell}/next", params={"budget_s": budget_s})
+        elapsed = time.perf_counter() - began
+        decision = r.json()
+        if decision["assignments"]:
+            self.next_s.append(elapsed)
+            self.decide_s.append(decision["wall_time_s"])
+            pairs = [(a["task"], a["agent"]) for a in decision["assignments"]]
+            self.state = apply_action(self.state, make_action(pairs))
+            for task, agent in pairs:
+                self.truth[task] = self.domain.realize(self.state, task, agent, self.scenario)
+                self.post({"type": "start", "task": task, "agent": agent, "time": self.state.time})
+        ends = {t: s + self.truth[t].duration for t, _, s in self.state.running}
+        t_next = min(ends.values())
+        events = sorted(
+            (Event(t, a, self.truth[t]) for t, a, _ in self.state.running if ends[t] == t_next),
+            key=lambda e: e.task,
+        )
+        for e in events:
+            kind = "end" if e.outcome.nominal else "fail"
+            self.post({"type": kind, "task": e.task, "agent": e.agent, "time": t_next})
+            del self.truth[e.task]
+        self.state = complete(self.state, self.domain, t_next, events)
+
+    def run(self, first_budget: float, budget: float) -> None:
+        while not self.state.is_goal:
+            self.step(first_budget if not self.next_s else budget)
+
+
+def _domain(assemblies: int, seed: int) -> tuple[Any, Any]:
+    domain = get_plugin("domain", "incapacitated")({"assemblies": assemblies, "seed": seed})
+    return domain, domain.generate()
+
+
+def replay_rate(url: str, body: dict, runs: list[list[dict]], clients: int) -> float:
+    """Events per second when ``clients`` clients post recorded runs to fresh cells."""
+    work = list(runs) * clients
+    lock = threading.Lock()
+    posted = [0]
+
+    def client() -> None:
+        with httpx.Client(base_url=url, timeout=120) as c:
+            while True:
+                with lock:
+                    if not work:
+                        return
+                    events = work.pop()
+                cell = c.post("/cells", json=body).json()["id"]
+                for e in events:
+                    r = c.post(f"/cells/{cell}/events", json=e)
+                    if r.status_code != 201:
+                        raise SystemExit(f"benchmarks/service.py: replay refused: {r.text}")
+                with lock:
+                    posted[0] += len(events)
+
+    threads = [threading.Thread(target=client) for _ in range(clients)]
+    began = time.perf_counter()
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return posted[0] / (time.perf_counter() - began)
+
+
+def snapshot(c: httpx.Client) -> list[Any]:
+    cells = c.get("/cells").json()
+    return [
+        (c.get(f"/cells/{x['id']}").json(), c.get(f"/cells/{x['id']}/events").json()) for x in cells
+    ]
+
+
+def cpu_s(pid: int) -> float:
+    """User + system CPU seconds a process has used (Linux /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def restart(config: Path, db: Path, before: list[Any]) -> dict[str, Any]:
+    """Restart on the same database; time to the first answer; whether all came back."""
+    server = Server(config, db)
+    with httpx.Client(base_url=server.url, timeout=120) as c:
+        while True:
+            try:
+                if c.get("/cells").status_code == 200:
+                    break
+            except httpx.TransportError:
+                time.sleep(0.01)
+        answered = time.perf_counter() - server.began
+        answered_cpu = cpu_s(server.proc.pid)
+        after = snapshot(c)
+        first_cell = time.perf_counter() - server.began
+    server.kill()
+    return {
+        "answer_s": round(answered, 3),
+        "answer_cpu_s": round(answered_cpu, 3),
+        "all_cells_back_s": round(first_cell, 3),
+        "cells": len(before),
+        "events": sum(len(e) for _, e in before),
+        "nothing_lost": after == before,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--sizes", type=int, nargs="+", default=[1, 2], help="assemblies (26 tasks)")
+    p.add_argument("--runs", type=int, default=3, help="scenarios per size")
+    p.add_argument("--seed", type=int, default=100, help="instance seed")
+    p.add_argument("--budget", type=float, default=0.25, help="budget_s of warm requests")
+    p.add_argument("--first-budget", type=float, default=2.0, help="budget_s of a first one")
+    p.add_argument("--det", type=float, default=0.5, help="cpsat max_deterministic_time")
+    p.add_argument("--output", help="write the results here (JSON)")
+    args = p.parse_args(argv)
+
+    work = Path(tempfile.mkdtemp(prefix="hindsched-bench-service-"))
+    results: dict[str, Any] = {"args": vars(args), "sizes": {}}
+    for assemblies in args.sizes:
+        config = work / f"serve-{assemblies}.yaml"
+        config.write_text(CONFIG.format(seed=args.seed, det=args.det))
+        body = {"domain": {"name": "incapacitated", "assemblies": assemblies, "seed": args.seed}}
+        db = work / f"cells-{assemblies}.sqlite"
+        server = Server(config, db)
+        domain, problem = _domain(assemblies, args.seed)
+        first, warm, decide, posts, recorded = [], [], [], [], []
+        with httpx.Client(base_url=server.url, timeout=300) as c:
+            for run in range(args.runs):
+                cell = c.post("/cells", json=body).json()["id"]
+                ctl = Controller(c, cell, problem, domain, seed=run)
+                ctl.run(args.first_budget, args.budget)
+                first.append(ctl.next_s[0])
+                warm += ctl.next_s[1:]
+                decide += ctl.decide_s[1:]
+                posts += ctl.post_s
+                recorded.append(ctl.events)
+                print(
+                    f"{len(problem.tasks)} tasks, run {run}: makespan {ctl.state.time}, "
+                    f"{len(ctl.next_s)} decisions, first {ctl.next_s[0]:.2f} s, warm median "
+                    f"{statistics.median(ctl.next_s[1:]):.3f} s",
+                    flush=True,
+                )
+            rate1 = replay_rate(server.url, body, recorded, 1)
+            rate4 = replay_rate(server.url, body, recorded, 4)
+            before = snapshot(c)
+        server.kill()
+        back = restart(config, db, before)
+        full = Server(config, work / f"full-{assemblies}.sqlite", "full")
+        rate_full = replay_rate(full.url, body, recorded, 1)
+        full.kill()
+        q = statistics.quantiles(warm, n=10) if len(warm) > 1 else [float("nan")] * 9
+        row = {
+            "tasks": len(problem.tasks),
+            "decisions": len(first) + len(warm),
+            "first_s": [round(x, 3) for x in first],
+            "first_budget_s": args.first_budget,
+            "warm_median_s": round(statistics.median(warm), 4),
+            "warm_p90_s": round(q[8], 4),
+            "warm_decide_median_s": round(statistics.median(decide), 4),
+            "warm_budget_s": args.budget,
+            "post_median_s": round(statistics.median(posts), 4),
+            "events_per_s_1_client": round(rate1, 1),
+            "events_per_s_4_clients": round(rate4, 1),
+            "events_per_s_1_client_synchronous_full": round(rate_full, 1),
+            "restart": back,
+        }
+        results["sizes"][str(len(problem.tasks))] = row
+        print(json.dumps(row), flush=True)
+    if args.output:
+        Path(args.output).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.output).write_text(json.dumps(results, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
