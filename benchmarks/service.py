@@ -136,8 +136,12 @@ def _domain(assemblies: int, seed: int) -> tuple[Any, Any]:
     return domain, domain.generate()
 
 
-def replay_rate(url: str, body: dict, runs: list[list[dict]], clients: int) -> float:
-    """Events per second when ``clients`` clients post recorded runs to fresh cells."""
+def replay_rate(
+    server: Server, body: dict, runs: list[list[dict]], clients: int
+) -> tuple[float, float]:
+    """Events per second when ``clients`` clients post recorded runs to fresh cells, and per
+    CPU second of the server (a figure the machine's load does not change)."""
+    url = server.url
     work = list(runs) * clients
     lock = threading.Lock()
     posted = [0]
@@ -158,12 +162,14 @@ def replay_rate(url: str, body: dict, runs: list[list[dict]], clients: int) -> f
                     posted[0] += len(events)
 
     threads = [threading.Thread(target=client) for _ in range(clients)]
+    cpu0 = cpu_s(server.proc.pid)
     began = time.perf_counter()
     for t in threads:
         t.start()
     for t in threads:
         t.join()
-    return posted[0] / (time.perf_counter() - began)
+    wall = time.perf_counter() - began
+    return posted[0] / wall, posted[0] / max(1e-9, cpu_s(server.proc.pid) - cpu0)
 
 
 def snapshot(c: httpx.Client) -> list[Any]:
@@ -241,13 +247,13 @@ def main(argv: list[str] | None = None) -> int:
                     f"{statistics.median(ctl.next_s[1:]):.3f} s",
                     flush=True,
                 )
-            rate1 = replay_rate(server.url, body, recorded, 1)
-            rate4 = replay_rate(server.url, body, recorded, 4)
+            rate1, cpu1 = replay_rate(server, body, recorded, 1)
+            rate4, _ = replay_rate(server, body, recorded, 4)
             before = snapshot(c)
         server.kill()
         back = restart(config, db, before)
         full = Server(config, work / f"full-{assemblies}.sqlite", "full")
-        rate_full = replay_rate(full.url, body, recorded, 1)
+        rate_full, _ = replay_rate(full, body, recorded, 1)
         full.kill()
         q = statistics.quantiles(warm, n=10) if len(warm) > 1 else [float("nan")] * 9
         row = {
@@ -261,6 +267,7 @@ def main(argv: list[str] | None = None) -> int:
             "warm_budget_s": args.budget,
             "post_median_s": round(statistics.median(posts), 4),
             "events_per_s_1_client": round(rate1, 1),
+            "events_per_server_cpu_s": round(cpu1, 1),
             "events_per_s_4_clients": round(rate4, 1),
             "events_per_s_1_client_synchronous_full": round(rate_full, 1),
             "restart": back,

@@ -4,7 +4,8 @@ Built by :func:`create_app` (a served run configuration and a database path);
 the store and the cells are opened in the app's lifespan and handed to routes
 through a dependency. Routes are plain functions, so FastAPI runs them in its
 thread pool: a long plan for one cell (under that cell's lock) does not block
-requests for another. Every refusal is a 4xx whose ``detail`` is one line.
+requests for another. Posting an event, a state update and one insert, runs on
+the event loop (no thread hop per event). Every refusal is a 4xx whose ``detail`` is one line.
 """
 
 from __future__ import annotations
@@ -15,10 +16,11 @@ from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any
 
-from fastapi import Depends, FastAPI, Query, Request
+from fastapi import BackgroundTasks, Depends, FastAPI, Query, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
+from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from hindsched.core.config import LoadedRun, load_run_config
@@ -146,8 +148,11 @@ def _routes(app: FastAPI) -> None:
     @app.post(
         "/cells/{cell_id}/events", response_model=EventOut, status_code=201, responses=_ERRORS
     )
-    def post_event(cell_id: int, event: EventIn, cells: CellsDep) -> dict[str, Any]:
+    async def post_event(cell_id: int, event: EventIn, cells: CellsDep) -> dict[str, Any]:
         """Record what happened: a task started, ended, or failed. Stored before the reply."""
+        if not cells.loaded(cell_id):  # loading may take a while: not on the event loop
+            await run_in_threadpool(cells.get, cell_id)
+        # an event takes well under a millisecond (a state update and one insert): inline
         return cells.post_event(cell_id, event)
 
     @app.get("/cells/{cell_id}/events", response_model=list[dict[str, Any]], responses=_ERRORS)
@@ -159,6 +164,7 @@ def _routes(app: FastAPI) -> None:
     def next_action(
         cell_id: int,
         cells: CellsDep,
+        background: BackgroundTasks,
         budget_s: Annotated[
             float | None,
             Query(gt=0, le=3600, description="wall-clock seconds for the search (max_time_s)"),
@@ -166,7 +172,9 @@ def _routes(app: FastAPI) -> None:
     ) -> dict[str, Any]:
         """The joint action the idle agents should start now, with the alternatives the
         search weighed. Decided once per state: asking again returns the same answer."""
-        return cells.next_action(cell_id, budget_s)
+        answer = cells.next_action(cell_id, budget_s)
+        background.add_task(cells.flush_snapshot, cell_id)  # after the reply is sent
+        return answer
 
     @app.get("/cells/{cell_id}/schedule", response_model=ScheduleOut, responses=_ERRORS)
     def schedule(cell_id: int, cells: CellsDep) -> dict[str, Any]:

@@ -3,8 +3,9 @@
 The search object lives as long as the cell, so a search that keeps its tree
 between decisions (``ho``'s ``reuse_tree``) keeps it here too. A decision is
 taken once per state (the same request again gets the stored answer) and stored
-before the reply; then, off the reply's path but before the cell's next
-decision, domain, solver and search are pickled together into the store. A
+before the reply; then, after the reply is sent (pickling holds the interpreter)
+and in any case before the cell's next decision, domain, solver and search are
+pickled together into the store. A
 restarted cell restores that snapshot and re-takes any decision stored after it
 (a crash in between), so its search is the one the running server had and the
 next decision is the one it would have made. (With call budgets, searches are
@@ -69,6 +70,7 @@ class Cell:
     plan_lock: threading.Lock = field(default_factory=threading.Lock)
     schedule_lock: threading.Lock = field(default_factory=threading.Lock)
     schedule_cache: tuple[tuple[int, bool], dict[str, Any]] | None = None
+    owed_snapshot: int | None = None
 
     @property
     def seq(self) -> int:
@@ -182,12 +184,14 @@ class Cells:
         self.store = store
         self._cells: dict[int, Cell] = {}
         self._lock = threading.Lock()
-        self._snapshots: list[threading.Thread] = []
 
     def close(self) -> None:
-        """Wait for the snapshots still being written."""
-        for thread in list(self._snapshots):
-            thread.join()
+        """Write the snapshots still owed (a graceful stop)."""
+        with self._lock:
+            cells = list(self._cells.values())
+        for cell in cells:
+            with cell.plan_lock:
+                self._flush(cell)
 
     # -- creating and loading -----------------------------------------------------------------
     def _spec(self, body: CellCreate) -> dict[str, Any]:
@@ -245,6 +249,10 @@ class Cells:
                 cell = self._load(cell_id)
                 self._cells[cell_id] = cell
             return cell
+
+    def loaded(self, cell_id: int) -> bool:
+        """Whether the cell is in memory already."""
+        return cell_id in self._cells
 
     def _load(self, cell_id: int) -> Cell:
         row = self.store.cell(cell_id)
@@ -316,41 +324,42 @@ class Cells:
 
     # -- decisions ----------------------------------------------------------------------------
     def next_action(self, cell_id: int, budget_s: float | None) -> dict[str, Any]:
-        """The joint action to start now (decided once per state, then stored)."""
+        """The joint action to start now (decided once per state, then stored). The search's
+        snapshot is owed until :meth:`flush_snapshot` (after the reply) or the next decision."""
         cell = self.get(cell_id)
-        cell.plan_lock.acquire()
-        try:
+        with cell.plan_lock:
             with cell.lock:
                 state, seq = cell.state, cell.seq
             stored = cell.decisions.get(seq)
             if stored is not None:
-                cell.plan_lock.release()
                 return {"cell": cell_id, **stored}
             idle = self._nothing_to_decide(state, seq, budget_s)
             if idle is not None:
-                cell.plan_lock.release()
                 return {"cell": cell_id, **idle}
+            self._flush(cell)  # the previous decision's, if its reply never got to it
             with _budget(cell.search, budget_s):
                 decision = cell.search.decide(state, cell.domain, cell.solver)
             record = decision_record(decision, state, seq, budget_s)
             self.store.add_decision(cell_id, seq, record)
             cell.decisions[seq] = record
-        except BaseException:
-            cell.plan_lock.release()
-            raise
-        # the snapshot thread releases the plan lock: the next decision waits for it
-        thread = threading.Thread(target=self._snapshot, args=(cell, seq), daemon=True)
-        self._snapshots = [t for t in self._snapshots if t.is_alive()] + [thread]
-        thread.start()
+            cell.owed_snapshot = seq
         return {"cell": cell_id, **record}
 
-    def _snapshot(self, cell: Cell, seq: int) -> None:
+    def flush_snapshot(self, cell_id: int) -> None:
+        """Store the snapshot a decision of the cell still owes (a background task)."""
+        cell = self.get(cell_id)
+        with cell.plan_lock:
+            self._flush(cell)
+
+    def _flush(self, cell: Cell) -> None:
+        seq = cell.owed_snapshot
+        if seq is None:
+            return
         try:
             self.store.set_snapshot(cell.id, seq, self._pickle(cell))
-        except Exception as err:
+        except Exception as err:  # the decisions are stored: a restart re-takes them
             log.warning("cell %d: snapshot after decision %d not stored (%s)", cell.id, seq, err)
-        finally:
-            cell.plan_lock.release()
+        cell.owed_snapshot = None
 
     @staticmethod
     def _pickle(cell: Cell) -> bytes | None:
