@@ -222,7 +222,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
 
     work = Path(tempfile.mkdtemp(prefix="hindsched-bench-service-"))
-    results: dict[str, Any] = {"args": vars(args), "sizes": {}}
+    results: dict[str, Any] = {"args": vars(args), "load_before": os.getloadavg(), "sizes": {}}
     for assemblies in args.sizes:
         config = work / f"serve-{assemblies}.yaml"
         config.write_text(CONFIG.format(seed=args.seed, det=args.det))
@@ -274,6 +274,7 @@ def main(argv: list[str] | None = None) -> int:
         }
         results["sizes"][str(len(problem.tasks))] = row
         print(json.dumps(row), flush=True)
+    results["load_after"] = os.getloadavg()
     if args.output:
         Path(args.output).parent.mkdir(parents=True, exist_ok=True)
         Path(args.output).write_text(json.dumps(results, indent=2) + "\n")

@@ -6,7 +6,7 @@ import sqlite3
 
 import pytest
 from fastapi.testclient import TestClient
-from service_helpers import CELL, Driver, check_execution, check_planned
+from service_helpers import CELL, Driver, check_execution, check_planned, write_config
 
 from hindsched.core.domain import Domain, Scenario
 from hindsched.core.dynamics import check_action, make_action
@@ -18,6 +18,19 @@ from hindsched.service import create_app
 
 SOLVER = {"name": "cpsat", "time_limit_s": 5, "workers": 1, "max_deterministic_time": 0.3}
 HO = {"name": "ho", "exploration_calls": 2, "exploitation_calls": 4}
+
+
+@pytest.fixture
+def config(tmp_path):
+    """The served run config (the example cell, a small ``ho``)."""
+    return write_config(tmp_path)
+
+
+@pytest.fixture
+def client(tmp_path, config):
+    """A test client of a fresh app (lifespan run) on ``tmp_path/cells.sqlite``."""
+    with TestClient(create_app(config, tmp_path / "cells.sqlite")) as c:
+        yield c
 
 
 def new_cell(client, **body):

@@ -4,12 +4,19 @@ from __future__ import annotations
 
 import threading
 
+import pytest
 from fastapi.testclient import TestClient
-from service_helpers import CELL, Driver, Server
+from service_helpers import CELL, Driver, Server, write_config
 
 from hindsched.core.domain import Domain
 from hindsched.core.problem_file import read_problem
 from hindsched.service import create_app
+
+
+@pytest.fixture
+def config(tmp_path):
+    """The served run config (the example cell, a small ``ho``)."""
+    return write_config(tmp_path)
 
 
 def test_after_kill_9_every_cell_is_back_and_decides_as_without_the_crash(tmp_path, config):

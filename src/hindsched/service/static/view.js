@@ -22,7 +22,7 @@ function drawGantt(schedule) {
   svg.replaceChildren();
   const rowH = 26, left = 60, top = 20, width = Math.max(600, window.innerWidth - 80);
   const end = Math.max(schedule.makespan || 0, schedule.time, 1);
-  const x = (t) => left + (t / end) * (width - left - 10);
+  const x = (t) => left + (t / end) * (width - left - 30);
   const agents = schedule.agents;
   const height = top + rowH * agents.length + 10;
   svg.setAttribute("width", width);
