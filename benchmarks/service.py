@@ -121,8 +121,11 @@ class Controller:
             key=lambda e: e.task,
         )
         for e in events:
-            kind = "end" if e.outcome.nominal else "fail"
-            self.post({"type": kind, "task": e.task, "agent": e.agent, "time": t_next})
+            event = {"type": "end" if e.outcome.nominal else "fail", "task": e.task}
+            event |= {"agent": e.agent, "time": t_next}
+            if e.outcome.detail:  # a failed test: the tasks it revealed
+                event["failed"] = list(e.outcome.detail)
+            self.post(event)
             del self.truth[e.task]
         self.state = complete(self.state, self.domain, t_next, events)
 

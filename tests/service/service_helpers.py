@@ -75,8 +75,11 @@ class Driver:
             self.result.schedule.append(
                 ExecutedTask(e.task, e.agent, start, t_next, e.outcome.label, kind)
             )
-            kind_ = "end" if e.outcome.nominal else "fail"
-            self.post({"type": kind_, "task": e.task, "agent": e.agent, "time": t_next})
+            event = {"type": "end" if e.outcome.nominal else "fail", "task": e.task}
+            event |= {"agent": e.agent, "time": t_next}
+            if e.outcome.detail:  # a failed test: the tasks it revealed
+                event["failed"] = list(e.outcome.detail)
+            self.post(event)
             del self.truth[e.task]
         self.state = complete(self.state, self.domain, t_next, events)
 

@@ -15,6 +15,8 @@ from hindsched.core.problem_file import dump_problem, read_problem
 from hindsched.core.simulator import simulate
 from hindsched.core.state import State
 from hindsched.service import create_app
+from hindsched.service.events import apply_event
+from hindsched.service.models import EventIn
 
 SOLVER = {"name": "cpsat", "time_limit_s": 5, "workers": 1, "max_deterministic_time": 0.3}
 HO = {"name": "ho", "exploration_calls": 2, "exploitation_calls": 4}
@@ -95,6 +97,61 @@ def test_a_run_through_the_api_is_the_simulators_run(client, search):
         assert state["complete"] and state["time"] == theirs.makespan
         done = client.get(f"/cells/{cell}/next").json()
         assert done["assignments"] == [] and done["reason"] == "every task is done"
+
+
+def test_a_failed_test_names_its_culprits_and_runs_as_in_the_simulator(client):
+    """failure_testing: a test can fail in several ways; the fail event names the tasks it
+    revealed (``failed``), and the rework follows as in the simulator."""
+    spec = {"name": "failure_testing", "assemblies": 1, "tasks": 12, "seed": 2}
+    domain = get_plugin("domain", "failure_testing")({k: v for k, v in spec.items() if k != "name"})
+    problem = domain.generate()
+    solver = get_plugin("solver", "cpsat")({k: v for k, v in SOLVER.items() if k != "name"})
+    seed = next(
+        s
+        for s in range(50)
+        if simulate(
+            problem, domain, get_plugin("search", "reactive")(), solver, Scenario(s)
+        ).failures
+    )
+    theirs = simulate(problem, domain, get_plugin("search", "reactive")(), solver, Scenario(seed))
+    cell = new_cell(client, domain=spec, search={"name": "reactive"}, solver=SOLVER)
+    ours = Driver(client, cell, problem, domain, seed).run()
+    assert check_execution(ours) == []
+    assert [(e.task, e.agent, e.start, e.end) for e in ours.schedule] == [
+        (e.task, e.agent, e.start, e.end) for e in theirs.schedule
+    ]
+    fails = [e for e in client.get(f"/cells/{cell}/events").json() if e["type"] == "fail"]
+    assert fails and all(e["failed"] for e in fails)
+
+
+def test_a_fail_that_could_be_several_contingencies_must_name_them(client):
+    spec = {"name": "failure_testing", "assemblies": 1, "tasks": 12, "seed": 2}
+    cell = new_cell(client, domain=spec, search={"name": "reactive"})
+    domain = get_plugin("domain", "failure_testing")({k: v for k, v in spec.items() if k != "name"})
+    state = State.initial(domain.generate())
+
+    def post(**event):
+        r = client.post(f"/cells/{cell}/events", json=event)
+        return r.status_code, r.json()
+
+    while True:  # one task at a time, in order, up to a test covering two or more
+        task = state.ready[0]
+        t = state.problem.task(task)
+        agent = next(iter(t.durations))
+        if t.kind == "test" and len(t.attrs.get("covers", ())) >= 2:
+            break
+        for kind, at in (("start", state.time), ("end", state.time + t.durations[agent])):
+            assert post(type=kind, task=task, agent=agent, time=at)[0] == 201
+            state = apply_event(state, EventIn(type=kind, task=task, agent=agent, time=at), domain)
+    covers = list(t.attrs["covers"])
+    now = state.time
+    assert post(type="start", task=task, agent=agent, time=now)[0] == 201
+    status, body = post(type="fail", task=task, agent=agent, time=now + 5)
+    assert status == 422 and "name the failed tasks" in body["detail"]
+    status, body = post(type="fail", task=task, agent=agent, time=now + 5, failed=["zz"])
+    assert status == 422 and "no contingency" in body["detail"]
+    status, body = post(type="fail", task=task, agent=agent, time=now + 5, failed=covers[:1])
+    assert status == 201 and f"{task}/rework" in body["added_tasks"]
 
 
 def test_a_failure_adds_contingency_tasks_shown_in_the_schedule(client):
@@ -246,3 +303,34 @@ def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path,
     assert again["assignments"] == reference["assignments"]
     assert again["expected_makespan"] == reference["expected_makespan"]
     assert again["stats"] == reference["stats"]
+
+
+def test_alternatives_a_search_reports_are_answered_best_first():
+    """The convention searches share: ``Decision.stats["alternatives"]``."""
+    from hindsched.core.search import Decision
+    from hindsched.service.cells import decision_record
+
+    state = State.initial(read_problem(CELL))
+    weighed = [
+        {"action": [["frame.place", "R1"], ["battery.pick", "H1"]], "expected_makespan": 90.5},
+        {"action": [["frame.place", "H1"]], "expected_makespan": 97.0},
+    ]
+    decision = Decision(
+        (("battery.pick", "H1"), ("frame.place", "R1")), 90.5, {"alternatives": weighed, "n": 3}
+    )
+    record = decision_record(decision, state, 0, 0.5)
+    assert record["alternatives"] == [
+        {
+            "assignments": [
+                {"task": "frame.place", "agent": "R1"},
+                {"task": "battery.pick", "agent": "H1"},
+            ],
+            "expected_makespan": 90.5,
+        },
+        {"assignments": [{"task": "frame.place", "agent": "H1"}], "expected_makespan": 97.0},
+    ]
+    assert record["stats"] == {"n": 3} and record["budget_s"] == 0.5
+    alone = decision_record(Decision((("frame.place", "R1"),), 95.0), state, 0, None)
+    assert alone["alternatives"] == [
+        {"assignments": [{"task": "frame.place", "agent": "R1"}], "expected_makespan": 95.0}
+    ]

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import threading
 
 import pytest
 from fastapi.testclient import TestClient
-from service_helpers import CELL, Driver, Server, write_config
+from service_helpers import CELL, ROOT, Driver, Server, write_config
 
 from hindsched.core.domain import Domain
 from hindsched.core.problem_file import read_problem
@@ -107,3 +110,39 @@ def _ask(server: Server, cell: int, errors: list[BaseException]) -> None:
             c.get(f"/cells/{cell}/next")
     except Exception:
         pass  # the server is killed under it: expected
+
+
+def _serve(*args):
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    return subprocess.run(
+        [sys.executable, "-m", "hindsched", "serve", *map(str, args)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
+
+
+def test_serve_refuses_bad_input_in_one_line(tmp_path, config):
+    bad_db = tmp_path / "bad.sqlite"
+    bad_db.write_text("not a database")
+    bad_config = tmp_path / "bad.yaml"
+    bad_config.write_text("searches: [{name: nope}]\n")
+    cases = [
+        (["/nonexistent.yaml"], "no such file"),
+        ([bad_config], "nope"),
+        ([config, "--db", bad_db], "not a database"),
+        ([config, "--port", "70000"], "--port"),
+    ]
+    for args, words in cases:
+        proc = _serve(*args)
+        assert proc.returncode == 2, proc.stderr
+        lines = proc.stderr.strip().splitlines()
+        assert len(lines) == 1 and words in lines[0], proc.stderr
+    server = Server(config, tmp_path / "cells.sqlite")
+    try:
+        port = server.url.rsplit(":", 1)[1]
+        proc = _serve(config, "--port", port, "--db", tmp_path / "other.sqlite")
+        assert proc.returncode == 2 and "cannot listen" in proc.stderr, proc.stderr
+    finally:
+        server.stop()
