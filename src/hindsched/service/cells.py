@@ -155,7 +155,10 @@ def decision_record(decision: Decision, state: State, seq: int, budget_s: float 
     raw = stats.pop("alternatives", None)
     alternatives = (
         [
-            {"assignments": _assignments(a["action"]), "expected_makespan": a["expected_makespan"]}
+            {
+                "assignments": _assignments(a["action"]),
+                "expected_makespan": a.get("expected_makespan"),
+            }
             for a in raw
         ]
         if isinstance(raw, list) and raw
@@ -278,7 +281,10 @@ class Cells:
                     cell.search.decide(state, cell.domain, cell.solver)
             if body is None:
                 break
-            state = apply_event(state, EventIn.model_validate(body), cell.domain)
+            try:
+                state = apply_event(state, EventIn.model_validate(body), cell.domain)
+            except HindschedError as err:  # a database another version of the rules wrote
+                raise HindschedError(f"cell {cell_id}: stored event {n + 1}: {err}") from None
             cell.events.append((body, received))
         cell.state = state
         if redo:
@@ -341,7 +347,8 @@ class Cells:
                 decision = cell.search.decide(state, cell.domain, cell.solver)
             record = decision_record(decision, state, seq, budget_s)
             self.store.add_decision(cell_id, seq, record)
-            cell.decisions[seq] = record
+            with cell.lock:  # views read the decisions under it
+                cell.decisions[seq] = record
             cell.owed_snapshot = seq
         return {"cell": cell_id, **record}
 
@@ -394,6 +401,8 @@ class Cells:
         cell = self.get(cell_id)
         with cell.lock:
             state, seq = cell.state, cell.seq
+            last = max(cell.decisions) if cell.decisions else None
+            last_decision = None if last is None else {"cell": cell_id, **cell.decisions[last]}
         done, running = [], []
         for task, ts in state.history():
             if ts.phase is Phase.DONE:
@@ -403,7 +412,6 @@ class Cells:
                 )
             else:
                 running.append({"task": task, "agent": ts.agent, "start": ts.start})
-        last = max(cell.decisions) if cell.decisions else None
         return {
             "id": cell_id,
             "problem": state.problem.name,
@@ -417,7 +425,7 @@ class Cells:
             "complete": state.is_goal,
             "search": cell.spec["search"].get("label") or cell.spec["search"]["name"],
             "solver": cell.spec["solver"]["name"],
-            "last_decision": None if last is None else {"cell": cell_id, **cell.decisions[last]},
+            "last_decision": last_decision,
         }
 
     def schedule(self, cell_id: int) -> dict[str, Any]:
