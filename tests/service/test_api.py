@@ -308,7 +308,7 @@ def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path,
 def test_alternatives_a_search_reports_are_answered_best_first():
     """The convention searches share: ``Decision.stats["alternatives"]``."""
     from hindsched.core.search import Decision
-    from hindsched.service.cells import decision_record
+    from hindsched.service.views import decision_record
 
     state = State.initial(read_problem(CELL))
     weighed = [

@@ -17,7 +17,6 @@ there are.
 
 from __future__ import annotations
 
-import json
 import logging
 import pickle
 import threading
@@ -29,18 +28,22 @@ from typing import Any
 
 from hindsched.core.config import LoadedRun, PluginSpec, load_run_config
 from hindsched.core.domain import Domain
-from hindsched.core.dynamics import apply_action, make_action, possible_outcomes
 from hindsched.core.errors import ConfigError, HindschedError
 from hindsched.core.model import Problem
 from hindsched.core.problem_file import dump_problem, parse_problem
-from hindsched.core.scheduling import determinize
-from hindsched.core.search import Decision, Search
+from hindsched.core.search import Search
 from hindsched.core.solver import Solver
-from hindsched.core.state import Phase, State
+from hindsched.core.state import State
 from hindsched.instances import load_instance
 from hindsched.service.events import EventRefused, apply_event
 from hindsched.service.models import CellCreate, EventIn
 from hindsched.service.store import Store
+from hindsched.service.views import (
+    decision_record,
+    nothing_to_decide,
+    schedule_json,
+    state_json,
+)
 
 __all__ = ["Cell", "Cells", "UnknownCell"]
 
@@ -130,53 +133,6 @@ def _budget(search: Search, budget_s: float | None) -> Iterator[None]:
         yield
     finally:
         search.options = kept
-
-
-def can_assign(state: State) -> bool:
-    """Whether an idle agent could start a ready task (a decision epoch)."""
-    idle = set(state.idle_agents)
-    return any(a in idle for t in state.ready for a in state.problem.task(t).durations)
-
-
-def _plain(value: Any) -> Any:
-    return json.loads(json.dumps(value, default=str))
-
-
-def _assignments(pairs: Any) -> list[dict[str, str]]:
-    return [{"task": str(t), "agent": str(a)} for t, a in pairs]
-
-
-def decision_record(decision: Decision, state: State, seq: int, budget_s: float | None) -> dict:
-    """A decision as the service answers it (``Decision.stats["alternatives"]`` by the
-    convention the searches share, else the chosen action alone)."""
-    stats = dict(decision.stats)
-    chosen = _assignments(decision.action)
-    expected = decision.expected_makespan
-    raw = stats.pop("alternatives", None)
-    alternatives = (
-        [
-            {
-                "assignments": _assignments(a["action"]),
-                "expected_makespan": a.get("expected_makespan"),
-            }
-            for a in raw
-        ]
-        if isinstance(raw, list) and raw
-        else [{"assignments": chosen, "expected_makespan": expected}]
-    )
-    return _plain(
-        {
-            "seq": seq,
-            "time": state.time,
-            "assignments": chosen,
-            "expected_makespan": expected,
-            "alternatives": alternatives,
-            "reason": None,
-            "budget_s": budget_s,
-            "wall_time_s": round(decision.wall_time_s, 4),
-            "stats": stats,
-        }
-    )
 
 
 class Cells:
@@ -339,7 +295,7 @@ class Cells:
             stored = cell.decisions.get(seq)
             if stored is not None:
                 return {"cell": cell_id, **stored}
-            idle = self._nothing_to_decide(state, seq, budget_s)
+            idle = nothing_to_decide(state, seq, budget_s)
             if idle is not None:
                 return {"cell": cell_id, **idle}
             self._flush(cell)  # the previous decision's, if its reply never got to it
@@ -376,25 +332,6 @@ class Cells:
             log.warning("cell %d: search not snapshotted (%s)", cell.id, err)
             return None
 
-    @staticmethod
-    def _nothing_to_decide(state: State, seq: int, budget_s: float | None) -> dict | None:
-        if can_assign(state):
-            return None
-        done = state.is_goal
-        return {
-            "seq": seq,
-            "time": state.time,
-            "assignments": [],
-            "expected_makespan": state.time if done else None,
-            "alternatives": [],
-            "reason": "every task is done"
-            if done
-            else "no idle agent can start a ready task: wait for the next end",
-            "budget_s": budget_s,
-            "wall_time_s": 0.0,
-            "stats": {},
-        }
-
     # -- views --------------------------------------------------------------------------------
     def state(self, cell_id: int) -> dict[str, Any]:
         """The cell's state, in the keys of a ``plan --state`` file and more."""
@@ -403,30 +340,7 @@ class Cells:
             state, seq = cell.state, cell.seq
             last = max(cell.decisions) if cell.decisions else None
             last_decision = None if last is None else {"cell": cell_id, **cell.decisions[last]}
-        done, running = [], []
-        for task, ts in state.history():
-            if ts.phase is Phase.DONE:
-                done.append(
-                    {"task": task, "agent": ts.agent, "start": ts.start, "end": ts.end}
-                    | {"outcome": ts.outcome}
-                )
-            else:
-                running.append({"task": task, "agent": ts.agent, "start": ts.start})
-        return {
-            "id": cell_id,
-            "problem": state.problem.name,
-            "time": state.time,
-            "seq": seq,
-            "done": sorted(done, key=lambda d: (d["end"], d["task"])),
-            "running": sorted(running, key=lambda r: (r["start"], r["task"])),
-            "idle_agents": list(state.idle_agents),
-            "ready": list(state.ready),
-            "pending": list(state.pending),
-            "complete": state.is_goal,
-            "search": cell.spec["search"].get("label") or cell.spec["search"]["name"],
-            "solver": cell.spec["solver"]["name"],
-            "last_decision": last_decision,
-        }
+        return state_json(cell, state, seq, last_decision)
 
     def schedule(self, cell_id: int) -> dict[str, Any]:
         """Executed, running and planned tasks (see :class:`ScheduleOut`)."""
@@ -438,57 +352,6 @@ class Cells:
             key = (seq, decision is not None)
             if cell.schedule_cache is not None and cell.schedule_cache[0] == key:
                 return cell.schedule_cache[1]
-            out = self._schedule(cell, state, seq, decision)
+            out = schedule_json(cell, state, seq, decision)
             cell.schedule_cache = (key, out)
             return out
-
-    def _schedule(
-        self, cell: Cell, state: State, seq: int, decision: dict[str, Any] | None
-    ) -> dict[str, Any]:
-        original = cell.original_tasks
-        problem = state.problem
-        rows: list[dict[str, Any]] = []
-
-        def row(task: str, agent: str, start: int, end: int, phase: str, outcome: Any) -> None:
-            kind = problem.task(task).kind
-            rows.append(
-                {"task": task, "agent": agent, "start": start, "end": end, "phase": phase}
-                | {"outcome": outcome, "kind": kind, "contingency": task not in original}
-            )
-
-        for task, ts in state.history():
-            if ts.phase is Phase.DONE:
-                row(task, str(ts.agent), int(ts.start or 0), int(ts.end or 0), "done", ts.outcome)
-        planned_from = state
-        pairs = [(a["task"], a["agent"]) for a in (decision or {}).get("assignments", [])]
-        if pairs:
-            planned_from = apply_action(state, make_action(pairs))
-        decided = {t for t, _ in pairs}
-        schedule = cell.schedule_solver.solve(determinize(planned_from, cell.domain))
-        by_task = schedule.by_task() if schedule.has_solution else {}
-        for task, agent, start in state.running:
-            a = by_task.get(task)
-            if a is not None:
-                end = a.end + state.time
-            else:
-                best = possible_outcomes(state, cell.domain, task, agent, start)[0]
-                end = start + best.duration
-            row(task, agent, start, end, "running", None)
-        for a in schedule.assignments if schedule.has_solution else ():
-            if a.task in decided or state.of(a.task).phase is Phase.PENDING:
-                row(a.task, a.agent, a.start + state.time, a.end + state.time, "planned", None)
-        makespan = max((r["end"] for r in rows), default=state.time)
-        return {
-            "problem": problem.name,
-            "status": str(schedule.status),
-            "makespan": makespan if schedule.has_solution or state.is_goal else None,
-            "lower_bound": None
-            if schedule.lower_bound is None
-            else schedule.lower_bound + state.time,
-            "solver": schedule.solver,
-            "wall_time_s": round(schedule.wall_time_s, 4),
-            "time": state.time,
-            "seq": seq,
-            "agents": [a.id for a in problem.agents],
-            "assignments": rows,
-        }
