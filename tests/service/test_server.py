@@ -112,7 +112,7 @@ def _ask(server: Server, cell: int, errors: list[BaseException]) -> None:
         pass  # the server is killed under it: expected
 
 
-def _serve(*args):
+def _serve(cwd, *args):
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
     return subprocess.run(
         [sys.executable, "-m", "hindsched", "serve", *map(str, args)],
@@ -120,6 +120,7 @@ def _serve(*args):
         text=True,
         env=env,
         timeout=120,
+        cwd=cwd,
     )
 
 
@@ -135,14 +136,16 @@ def test_serve_refuses_bad_input_in_one_line(tmp_path, config):
         ([config, "--port", "70000"], "--port"),
     ]
     for args, words in cases:
-        proc = _serve(*args)
+        proc = _serve(tmp_path, *args)
         assert proc.returncode == 2, proc.stderr
         lines = proc.stderr.strip().splitlines()
         assert len(lines) == 1 and words in lines[0], proc.stderr
+        assert not (tmp_path / "cells.sqlite").exists()  # nothing written
     server = Server(config, tmp_path / "cells.sqlite")
     try:
         port = server.url.rsplit(":", 1)[1]
-        proc = _serve(config, "--port", port, "--db", tmp_path / "other.sqlite")
+        proc = _serve(tmp_path, config, "--port", port, "--db", tmp_path / "other.sqlite")
         assert proc.returncode == 2 and "cannot listen" in proc.stderr, proc.stderr
+        assert not (tmp_path / "other.sqlite").exists()
     finally:
         server.stop()

@@ -52,8 +52,12 @@ def serve(
     from hindsched.service.app import create_app
 
     loaded = load_run_config(config)
-    Store(Path(db), synchronous).close()  # refuse an unusable database before listening
-    sock = _bind(host, port)
+    sock = _bind(host, port)  # before the database: a refused start writes nothing
+    try:
+        Store(Path(db), synchronous).close()  # refuse an unusable database before serving
+    except InputError:
+        sock.close()
+        raise
     bound_host, bound_port = sock.getsockname()[:2]
     app = create_app(loaded, db, synchronous)
     server = uvicorn.Server(uvicorn.Config(app, log_level=log_level, timeout_graceful_shutdown=5))
