@@ -6,7 +6,7 @@ description: >
   exploitation calls per decision); 5 generated instances, 6 scenarios each.
 solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
 cases:
-  - {label: "104", domain: {name: incapacitated, assemblies: 4, seed: 100}, instances: 5}
+  - {label: "104", domain: {name: incapacitated, regime: paper, assemblies: 4, seed: 100}, instances: 5}
 searches:
   - {name: reactive}
   - {name: lookahead}
