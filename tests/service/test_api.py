@@ -302,7 +302,8 @@ def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path,
         again = c.get(f"/cells/{cell}/next").json()
     assert again["assignments"] == reference["assignments"]
     assert again["expected_makespan"] == reference["expected_makespan"]
-    assert again["stats"] == reference["stats"]
+    wall = lambda s: {k: v for k, v in s.items() if k != "used_s"}  # noqa: E731
+    assert wall(again["stats"]) == wall(reference["stats"])  # used_s is wall clock
 
 
 def test_alternatives_a_search_reports_are_answered_best_first():

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from hindsched.core.config import PluginSpec, read_yaml
+from hindsched.core.config import PluginSpec, SearchSpec, read_yaml
 from hindsched.core.errors import ConfigError, HindschedError, InputError
 from hindsched.experiments import executors
 from hindsched.experiments.config import CaseConfig, ExperimentConfig, resolve_experiment
@@ -79,7 +79,7 @@ def assessment_config(
         name=f"assess-{path.stem}",
         cases=[case],
         solver=_reproducible(solver),
-        searches=[PluginSpec(name="reactive")],
+        searches=[SearchSpec(name="reactive")],
         runs=scenarios,
         seed=seed,
         bound=True,

@@ -38,6 +38,7 @@ from typing import Any, Literal
 from pydantic import Field
 
 from hindsched.core.domain import Attempt, Domain, Scenario
+from hindsched.core.dynamics import Action
 from hindsched.core.errors import InvalidActionError
 from hindsched.core.options import PluginOptions
 from hindsched.core.plugins import get_plugin
@@ -204,13 +205,17 @@ class HindsightOptimization(Search):
             "root_costs": sorted(
                 round(a.cost, 3) for a in tree.root.children.values() if a.cost is not None
             ),
-            "alternatives": [
-                {"action": [list(p) for p in a.action], "expected_makespan": a.cost}
-                for a in sorted(
-                    (a for a in tree.root.children.values() if a.cost is not None),
-                    key=lambda a: (a.cost, -a.visits),
-                )
-            ],
+            "alternatives": chosen_first(
+                [
+                    {"action": [list(p) for p in a.action], "expected_makespan": a.cost}
+                    for a in sorted(
+                        (a for a in tree.root.children.values() if a.cost is not None),
+                        key=lambda a: (a.cost, -a.visits),
+                    )
+                ],
+                best.action,
+                best.cost,
+            ),
             "budget_s": self.options.max_time_s,
             "used_s": time.perf_counter() - began,
             "unexplored": tree.unexplored() if run.out_of_time() else 0,
@@ -247,7 +252,7 @@ class HindsightOptimization(Search):
             "confirmed_on": ev.confirmed,
             "chosen": chosen.kind,
             "gain": round(gain, 3),
-            "alternatives": ev.alternatives(),
+            "alternatives": chosen_first(ev.alternatives(), chosen.action, ev.expected()),
             "budget_s": self.options.max_time_s,
             "used_s": time.perf_counter() - began,
             "unexplored": ev.unexplored(),
@@ -684,3 +689,13 @@ def _preventable(root: State, failing: frozenset[Attempt]) -> frozenset[Attempt]
         if any(a != agent for a in problem.task(task).durations):
             out.add((task, agent))
     return frozenset(out)
+
+
+def chosen_first(
+    alternatives: list[dict[str, object]], action: Action, expected: float | None
+) -> list[dict[str, object]]:
+    """The root actions weighed with the chosen one first, at the decision's own expected
+    makespan, then the others best first (the ``alternatives`` convention)."""
+    key = [list(p) for p in action]
+    rest = [a for a in alternatives if a["action"] != key]
+    return [{"action": key, "expected_makespan": expected}, *rest]

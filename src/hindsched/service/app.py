@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Annotated, Any
 
 from fastapi import BackgroundTasks, Depends, FastAPI, Query, Request
+from fastapi import Path as PathParam
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
@@ -52,6 +53,10 @@ _ERRORS: dict[int | str, dict[str, Any]] = {
         "description": "a malformed request, or one naming what the cell does not have",
     },
 }
+
+CellId = Annotated[
+    int, PathParam(ge=-(2**63), le=2**63 - 1, description="a cell's id (SQLite's integer range)")
+]
 
 
 def _one_line(err: RequestValidationError) -> str:
@@ -141,14 +146,14 @@ def _routes(app: FastAPI) -> None:
         return cells.summaries()
 
     @app.get("/cells/{cell_id}", response_model=CellState, responses=_ERRORS)
-    def cell_state(cell_id: int, cells: CellsDep) -> dict[str, Any]:
+    def cell_state(cell_id: CellId, cells: CellsDep) -> dict[str, Any]:
         """The cell's state: time, done and running tasks (a ``plan --state`` file) and more."""
         return cells.state(cell_id)
 
     @app.post(
         "/cells/{cell_id}/events", response_model=EventOut, status_code=201, responses=_ERRORS
     )
-    async def post_event(cell_id: int, event: EventIn, cells: CellsDep) -> dict[str, Any]:
+    async def post_event(cell_id: CellId, event: EventIn, cells: CellsDep) -> dict[str, Any]:
         """Record what happened: a task started, ended, or failed. Stored before the reply."""
         if not cells.loaded(cell_id):  # loading may take a while: not on the event loop
             await run_in_threadpool(cells.get, cell_id)
@@ -156,13 +161,13 @@ def _routes(app: FastAPI) -> None:
         return cells.post_event(cell_id, event)
 
     @app.get("/cells/{cell_id}/events", response_model=list[dict[str, Any]], responses=_ERRORS)
-    def events(cell_id: int, cells: CellsDep) -> list[dict[str, Any]]:
+    def events(cell_id: CellId, cells: CellsDep) -> list[dict[str, Any]]:
         """The cell's event log, in order."""
         return cells.events(cell_id)
 
     @app.get("/cells/{cell_id}/next", response_model=NextAction, responses=_ERRORS)
     def next_action(
-        cell_id: int,
+        cell_id: CellId,
         cells: CellsDep,
         background: BackgroundTasks,
         budget_s: Annotated[
@@ -177,12 +182,12 @@ def _routes(app: FastAPI) -> None:
         return answer
 
     @app.get("/cells/{cell_id}/schedule", response_model=ScheduleOut, responses=_ERRORS)
-    def schedule(cell_id: int, cells: CellsDep) -> dict[str, Any]:
+    def schedule(cell_id: CellId, cells: CellsDep) -> dict[str, Any]:
         """The executed, running and planned schedule (the schedule JSON of ``solve``)."""
         return cells.schedule(cell_id)
 
     @app.get("/cells/{cell_id}/view", response_class=HTMLResponse, responses=_ERRORS)
-    def view(cell_id: int, cells: CellsDep) -> FileResponse:
+    def view(cell_id: CellId, cells: CellsDep) -> FileResponse:
         """The cell's live page: Gantt chart, alternatives weighed, event log."""
         cells.get(cell_id)
         return FileResponse(str(STATIC / "view.html"), media_type="text/html")
