@@ -1,0 +1,1 @@
+domain: {name: incapacitated, assemblies: 2, seed: 100}
