@@ -3,8 +3,11 @@ description: >
   Room rows of Table II: reactive replanning alone on the incapacitated domain
   in both regimes (paper: resets calibrated to the paper's margins; mild: the
   domain's defaults), 26, 52 and 78 tasks (one, two and three assemblies), the
-  5 Table II instances (seeds 100-104) x 30 scenarios each. The clairvoyant
-  bounds of the same scenarios: benchmarks/clairvoyant.py with this config.
+  5 Table II instances (seeds 100-104) x 30 scenarios each; room accounting
+  gives the clairvoyant bound of every run (bounds.jsonl). Run one case per
+  output directory (--case); mild-52 was run with --runs 30 and paper-78 with
+  --runs 10, and the bounds of paper-52, mild-52 and paper-78 are partial (the
+  deadline): benchmarks/clairvoyant.py with this config and --case resumes them.
 solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
 cases:
   - {label: paper-26, domain: {name: incapacitated, regime: paper, assemblies: 1, seed: 100}, instances: 5}
