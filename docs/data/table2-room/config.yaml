@@ -6,7 +6,7 @@ description: >
   5 Table II instances (seeds 100-104) x 30 scenarios each; room accounting
   gives the clairvoyant bound of every run (bounds.jsonl). Run one case per
   output directory (--case); mild-52 was run with --runs 30 and paper-78 with
-  --runs 10, and the bounds of paper-52, mild-52 and paper-78 are partial (the
+  --runs 10; the bounds of mild-52 and paper-78 are partial and 3 of paper-52 hit the 600 s limit (the
   deadline): benchmarks/clairvoyant.py with this config and --case resumes them.
 solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
 cases:
