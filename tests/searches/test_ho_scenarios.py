@@ -113,7 +113,12 @@ def test_mitigating_a_running_failing_robot_plans_its_reset_from_the_failure_tim
 
 def test_one_and_two_workers_give_the_same_decision_under_call_budgets():
     problem, domain = prevention_problem(0.3), Stall()
-    options = {"exploration_calls": 4, "exploitation_calls": 8, "scenarios": 8}
+    options = {
+        "exploration_calls": 4,
+        "exploitation_calls": 8,
+        "scenarios": 8,
+        "value": "scenarios",
+    }
     one = HindsightOptimization(options)
     one.reset(7)
     serial = one.decide(State.initial(problem), domain, solver())
@@ -131,7 +136,9 @@ def test_one_and_two_workers_give_the_same_decision_under_call_budgets():
 
 def test_decision_stats_report_the_budget_and_what_was_left():
     problem, domain = mitigation_problem(0.3), Fixable()
-    full = HindsightOptimization({}).decide(State.initial(problem), domain, solver())
+    full = HindsightOptimization({"value": "scenarios"}).decide(
+        State.initial(problem), domain, solver()
+    )
     assert full.stats["budget_s"] is None and full.stats["unexplored"] == 0
     assert full.stats["used_s"] >= 0
     alts = full.stats["alternatives"]
@@ -139,7 +146,7 @@ def test_decision_stats_report_the_budget_and_what_was_left():
     assert len(alts) == 2  # tau2 first (optimistic) and tau3 first (mitigation)
     assert [a["expected_makespan"] for a in alts] == sorted(a["expected_makespan"] for a in alts)
     # a tiny wall-clock budget: still an action (the optimistic plan's at least)
-    hurried = HindsightOptimization({"max_time_s": 1e-6}).decide(
+    hurried = HindsightOptimization({"value": "scenarios", "max_time_s": 1e-6}).decide(
         State.initial(problem), domain, solver()
     )
     assert hurried.stats["budget_s"] == 1e-6
@@ -153,7 +160,13 @@ def test_ho_runs_are_valid_and_reproducible_on_both_toys():
         (mitigation_problem(0.4), Fixable()),
     ]:
         runs = [
-            simulate(problem, domain, HindsightOptimization({}), solver(), Scenario(s))
+            simulate(
+                problem,
+                domain,
+                HindsightOptimization({"value": "scenarios"}),
+                solver(),
+                Scenario(s),
+            )
             for s in (0, 1, 0)
         ]
         assert all(check_execution(r) == [] for r in runs)

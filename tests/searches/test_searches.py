@@ -21,7 +21,7 @@ from conftest import two_robot_problem
 from reference import optimal_makespan
 
 # enough samples (32 to select, 32 to confirm) to see a gain of 2 against a spread of 4.6
-SAMPLED = {"scenarios": 64, "exploitation_calls": 40}
+SAMPLED = {"value": "scenarios", "scenarios": 64, "exploitation_calls": 40}
 
 SEARCH_OPTIONS = {
     "ho": {"exploration_calls": 6, "exploitation_calls": 12},

@@ -12,11 +12,11 @@ probable unexplored leaf at action nodes) and reasoned about in hindsight:
 
 The trajectories are merged into the tree and costs backed up (eq. 15). The
 exploration stage uses all three mechanisms, the exploitation stage recovery
-only. The root action of lowest expected makespan is returned (``value: tree``,
-with ``unexplored: ignore``, ``reuse_tree: false``, ``min_path_prob: 0`` and
+only. The root action of lowest expected makespan is returned (``value: tree``, the
+default; with ``unexplored: ignore``, ``reuse_tree: false``, ``min_path_prob: 0`` and
 ``ucb_relative: false`` it is Algorithm 2 as written).
 
-By default (``value: scenarios``) the root decision is sound instead: the same
+With ``value: scenarios`` the root decision is made on a common footing instead: the same
 three mechanisms make candidate root plans — the optimistic plan (eq. 12 from
 the root), and per failure set the sampled scenarios reveal, a mitigation plan
 (eq. 13) and a prevention plan (eq. 14) — and every candidate is valued on the
@@ -25,7 +25,11 @@ same sampled scenarios with recovery plans at each deviation
 candidate whose paired improvement, on scenarios it was not selected on, is
 significant. The chosen plan is then followed, as reactive replanning follows its
 own, until the state leaves it (``revalue: deviation``): a failure, or a risky
-attempt that outlives its failure time, calls for a new valuation.
+attempt that outlives its failure time, calls for a new valuation. It removes the
+optimizer's curse by construction, but in the paper regime it captured less of the
+room than the tree (12 % against 39 % over 150 runs at 26 tasks, docs/results.md):
+the held-out confirmation rarely lets it leave the optimistic plan, so the tree
+stays the default.
 """
 
 from __future__ import annotations
@@ -115,7 +119,7 @@ class HOOptions(PluginOptions):
         default=True, description="scale ucb_c by the root's cost (false: the paper's term)"
     )
     value: Literal["scenarios", "tree"] = Field(
-        default="scenarios",
+        default="tree",
         description="root plans valued on common sampled scenarios, or by the tree (eq. 15)",
     )
     scenarios: int = Field(
