@@ -233,3 +233,17 @@ def test_killing_the_command_while_bounding_then_resuming_loses_nothing(tmp_path
     stored = lines(bounds)
     assert len(stored) == 30 and len({b["run"] for b in stored}) == 30
     assert json.loads((out / "summary.json").read_text())["cases"]["cell"]["room"]["runs"] == 30
+
+
+def test_the_committed_runs_behind_the_docs_are_read_gzipped(tmp_path):
+    """docs/data keeps runs.jsonl.gz; the store's reader (and so every benchmark script)
+    reads it like the plain file, a results folder holding only the gzipped one too."""
+    import gzip
+
+    from hindsched.experiments.store import read_runs
+
+    rows = [{"case": "26", "method": "reactive", "run": i, "makespan": 200 + i} for i in range(3)]
+    text = "\n".join(json.dumps(r) for r in rows) + "\n"
+    (tmp_path / "runs.jsonl.gz").write_bytes(gzip.compress(text.encode()))
+    assert read_runs(tmp_path / "runs.jsonl.gz") == rows
+    assert read_runs(tmp_path) == rows

@@ -7,6 +7,7 @@ different configuration (another hash) is refused rather than mixed.
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 from pathlib import Path
@@ -110,10 +111,15 @@ class BoundStore:
 
 
 def read_runs(path: Path) -> list[dict[str, Any]]:
-    """The records of a ``runs.jsonl`` (or of the one in a results directory), without
-    the half-written last line of a run still going or killed."""
+    """The records of a ``runs.jsonl`` (gzipped or not, or of the one in a results
+    directory), without the half-written last line of a run still going or killed."""
     if path.is_dir():
-        path = path / "runs.jsonl"
+        plain = path / "runs.jsonl"
+        path = (
+            plain
+            if plain.exists() or not (path / "runs.jsonl.gz").exists()
+            else plain.with_suffix(".jsonl.gz")
+        )
     try:
         return _read_lines(path, None)[0]
     except OSError as err:
@@ -137,7 +143,11 @@ def _read_lines(path: Path, config_hash: str | None) -> tuple[list[dict[str, Any
     """The records and the file's text; with ``config_hash``, records of another
     configuration are refused."""
     rows = []
-    text = path.read_text(encoding="utf-8")
+    if path.suffix == ".gz":  # the committed runs behind the docs (docs/data/)
+        with gzip.open(path, "rt", encoding="utf-8") as f:
+            text = f.read()
+    else:
+        text = path.read_text(encoding="utf-8")
     lines = text.split("\n")
     for n, line in enumerate(lines, 1):
         if not line.strip():

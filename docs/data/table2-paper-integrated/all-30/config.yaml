@@ -1,0 +1,24 @@
+# Run at integration commit ec8191a (2026-12-16), when `{name: ho}` meant `value: scenarios`;
+# `ho-tree` here is `value: tree`, the default `ho` since. Recompute the tables with
+# `python benchmarks/paired.py DIR` (DIR = this folder).
+name: table2-paper-26-integrated
+description: >
+  Table II's 26-task case in the paper regime (the 5 Table II instances, seeds
+  100-104, x 6 scenarios = 30 runs, common random numbers), every search at the
+  integrated code: reactive (exact CP-SAT), ho (scenario valuation, the new default),
+  ho-tree (the policy tree, the earlier default), lookahead, and the hedges.
+solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
+cases:
+  - {label: "26", domain: {name: incapacitated, regime: paper, assemblies: 1, seed: 100}, instances: 5}
+searches:
+  - {name: reactive}
+  - {name: ho, exploration_calls: 20, exploitation_calls: 40}
+  - {name: ho, label: ho-tree, value: tree, exploration_calls: 20, exploitation_calls: 40}
+  - {name: lookahead}
+  - {name: prevent-all}
+  - {name: static-hedge}
+runs: 30
+seed: 0
+proposed: ho
+gantt: [reactive, ho]
+executor: {name: process, workers: 2}
