@@ -10,26 +10,13 @@ paired differences remove the scenario's own spread. A benchmark: printed, never
 from __future__ import annotations
 
 import argparse
-import gzip
-import json
 import statistics
 import sys
 from pathlib import Path
 
+from hindsched.experiments.store import read_runs as read  # gzipped runs too
+
 PAIRS = {"mcts": "mcts-old", "lookahead": "lookahead-old"}  # new version: the one it replaces
-
-
-def read(path: Path) -> list[dict]:
-    """Records of a runs.jsonl (gzip or plain); a half-written last line is skipped."""
-    opener = gzip.open if path.suffix == ".gz" else open
-    rows = []
-    with opener(path, "rt", encoding="utf-8") as fh:
-        for line in fh:
-            try:
-                rows.append(json.loads(line))
-            except json.JSONDecodeError:
-                continue
-    return rows
 
 
 def paired(a: dict[int, float], b: dict[int, float]) -> str:

@@ -12,30 +12,14 @@ gzipped) whose runs share case and run index, and optionally a clairvoyant bound
 from __future__ import annotations
 
 import argparse
-import gzip
-import json
 import math
 import statistics
 import sys
 from pathlib import Path
-from typing import Any
 
 from scipy import stats
 
-
-def read(path: Path) -> list[dict[str, Any]]:
-    """Records of a results directory or a (gzipped) JSON-lines file; a half line is cut."""
-    if path.is_dir():
-        path = path / "runs.jsonl"
-    opener = gzip.open if path.suffix == ".gz" else open
-    rows = []
-    with opener(path, "rt", encoding="utf-8") as f:
-        for line in f:
-            try:
-                rows.append(json.loads(line))
-            except json.JSONDecodeError:
-                continue
-    return rows
+from hindsched.experiments.store import read_runs as read  # gzipped runs too
 
 
 def se(values: list[float]) -> float:
