@@ -402,10 +402,24 @@ class _Run:
         if not jobs or all(kind != "recovery" for kind, _, _ in jobs):
             # nothing will explore this state: take it out of selection
             tree.mark_dead(node)
-        plans = self.planner.plan_many([r for _, _, r in jobs])
+        plans = self._plan_many([r for _, _, r in jobs])
         for (kind, start, _), plan in zip(jobs, plans, strict=True):
             self.counts[kind] += 1
             self._integrate(kind, start, plan)
+
+    def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
+        """Plans for ``requests``; under a wall-clock budget (anytime, issue 13) every call
+        after the root's first gets only the time left, so a decision ends near its budget.
+        The root's first solve is never cut: it is the action there is to return."""
+        if self.deadline is None or not self.tree.root.explored:
+            return self.planner.plan_many(requests)
+        limit = self.planner.time_limit_s
+        left = max(0.05, self.deadline - time.perf_counter())
+        self.planner.time_limit_s = left if limit is None else min(limit, left)
+        try:
+            return self.planner.plan_many(requests)
+        finally:
+            self.planner.time_limit_s = limit
 
     def _integrate(self, kind: str, start: StateNode, plan: Plan | None) -> None:
         if plan is None:
