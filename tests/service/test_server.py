@@ -55,7 +55,8 @@ def test_after_kill_9_every_cell_is_back_and_decides_as_without_the_crash(tmp_pa
             got = c.get(f"/cells/{cell}/next").json()
             assert got["assignments"] == expected["assignments"]
             assert got["expected_makespan"] == expected["expected_makespan"]
-            assert got["stats"] == expected["stats"]
+            wall = lambda s: {k: v for k, v in s.items() if k != "used_s"}  # noqa: E731
+            assert wall(got["stats"]) == wall(expected["stats"])  # used_s is wall clock
 
 
 def test_several_clients_at_once_and_a_long_plan_blocks_no_other_cell(tmp_path):
