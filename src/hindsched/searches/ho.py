@@ -408,13 +408,14 @@ class _Run:
             self._integrate(kind, start, plan)
 
     def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
-        """Plans for ``requests``; under a wall-clock budget (anytime, issue 13) every call
-        after the root's first gets only the time left, so a decision ends near its budget.
+        """Plans for ``requests``; under a wall-clock budget (anytime, issue 13) the calls
+        after the root's first share the time left, so a decision ends near its budget.
         The root's first solve is never cut: it is the action there is to return."""
         if self.deadline is None or not self.tree.root.explored:
             return self.planner.plan_many(requests)
         limit = self.planner.time_limit_s
-        left = max(0.05, self.deadline - time.perf_counter())
+        rounds = -(-len(requests) // max(1, self.o.workers))  # calls one after another
+        left = max(0.05, (self.deadline - time.perf_counter()) / max(1, rounds))
         self.planner.time_limit_s = left if limit is None else min(limit, left)
         try:
             return self.planner.plan_many(requests)
