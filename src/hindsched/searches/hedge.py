@@ -18,6 +18,7 @@ determinization, applied to a fixed set), re-solve when the state deviates.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 import statistics
@@ -30,16 +31,13 @@ from pydantic import Field
 
 from hindsched.core.clairvoyance import sample_scenarios
 from hindsched.core.domain import Attempt, Domain
-from hindsched.core.dynamics import Action
-from hindsched.core.errors import InvalidActionError
 from hindsched.core.model import Problem
-from hindsched.core.options import PluginOptions
-from hindsched.core.schedule import Schedule
-from hindsched.core.search import Decision, Search
+from hindsched.core.search import Decision
 from hindsched.core.simulator import simulate
 from hindsched.core.solver import Solver
 from hindsched.core.state import Phase, State
 from hindsched.searches.planner import Planner
+from hindsched.searches.reactive import Reactive, ReactiveOptions
 
 __all__ = [
     "HedgeOptions",
@@ -66,12 +64,9 @@ def preventable_attempts(state: State) -> frozenset[Attempt]:
     return frozenset(out)
 
 
-class HedgeOptions(PluginOptions):
+class HedgeOptions(ReactiveOptions):
     """Options of the hedged replanners."""
 
-    time_limit_s: float | None = Field(
-        default=None, gt=0, description="solver time limit per call (default: the solver's)"
-    )
     max_time_s: float | None = Field(
         default=None,
         gt=0,
@@ -79,7 +74,7 @@ class HedgeOptions(PluginOptions):
     )
 
 
-class HedgedReplanning(Search):
+class HedgedReplanning(Reactive):
     """Reactive replanning that never plans a forbidden attempt."""
 
     name = "hedged"
@@ -92,48 +87,23 @@ class HedgedReplanning(Search):
         forbid: Forbid = preventable_attempts,
         planner: Planner | None = None,
     ) -> None:
-        super().__init__(options)
         self._forbid = forbid
         self._shared = planner
-        self.reset()
+        super().__init__(options)
 
     def reset(self, seed: int = 0) -> None:
-        self._planner: Planner | None = self._shared
-        self._expected: dict[State, Action] = {}
-        self._schedule: Schedule | None = None
-        self._makespan: int | None = None
+        super().reset(seed)
+        self._planner = self._shared
+        self._now: frozenset[Attempt] = frozenset()
+
+    def _forbidden(self, state: State) -> frozenset[Attempt]:
+        return self._now
 
     def decide(self, state: State, domain: Domain, solver: Solver) -> Decision:
-        began = time.perf_counter()
-        planner = self._planner_for(domain, solver)
-        calls0, hits0 = planner.calls, planner.hits
-        replanned = state not in self._expected
-        forbidden = self._forbid(state)
-        if replanned:
-            plan = planner.plan(state, forbidden=forbidden, warm_start=self._schedule)
-            if plan is None:
-                raise InvalidActionError(
-                    f"search {self.name}: solver {solver.name} found no schedule at t={state.time}"
-                )
-            self._expected = {step.state: step.action for step in plan.trajectory.steps}
-            self._schedule = plan.schedule
-            self._makespan = plan.makespan
-        stats = {
-            "replanned": replanned,
-            "forbidden": len(forbidden),
-            "solver_calls": planner.calls - calls0,
-            "cache_hits": planner.hits - hits0,
-            "budget_s": self.options.max_time_s,
-            "used_s": time.perf_counter() - began,
-            "unexplored": 0,
-        }
-        return Decision(self._expected[state], self._makespan, stats, time.perf_counter() - began)
-
-    def _planner_for(self, domain: Domain, solver: Solver) -> Planner:
-        p = self._planner
-        if p is None or p.domain is not domain or p.solver is not solver:
-            self._planner = Planner(domain, solver, self.options.time_limit_s)
-        return self._planner  # type: ignore[return-value]
+        self._now = self._forbid(state)
+        decision = super().decide(state, domain, solver)
+        stats = {**decision.stats, "forbidden": len(self._now)}
+        return dataclasses.replace(decision, stats=stats)
 
 
 class PreventAll(HedgedReplanning):

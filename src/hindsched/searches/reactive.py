@@ -18,7 +18,7 @@ import time
 
 from pydantic import Field
 
-from hindsched.core.domain import Domain
+from hindsched.core.domain import Attempt, Domain
 from hindsched.core.dynamics import Action
 from hindsched.core.errors import InvalidActionError
 from hindsched.core.options import PluginOptions
@@ -99,18 +99,21 @@ class Reactive(Search):
         """The plan from ``state`` and whether the budget cut its solve short."""
         budget = self.options.max_time_s
         if budget is None:
-            return planner.plan(state, warm_start=self._schedule), False
+            return planner.plan(
+                state, forbidden=self._forbidden(state), warm_start=self._schedule
+            ), False
         configured = planner.time_limit_s or float(getattr(solver.options, "time_limit_s", 0))
         left = budget * (1 - _RESERVE) - (time.perf_counter() - began)
         limit = max(0.01, left if not configured else min(configured, left))
         planner.time_limit_s = limit
         try:
-            plan = planner.plan(state, warm_start=self._schedule)
+            plan = planner.plan(state, forbidden=self._forbidden(state), warm_start=self._schedule)
         finally:
             planner.time_limit_s = self.options.time_limit_s
         if plan is None:
             # nothing found in the time left: follow the dispatching rule's schedule
-            plan = self._fallback_for(planner.domain).plan(state, warm_start=self._schedule)
+            fallback = self._fallback_for(planner.domain)
+            plan = fallback.plan(state, forbidden=self._forbidden(state), warm_start=self._schedule)
             return plan, True
         # cut short: the budget, not the solver's own limits, ended an unproven search
         schedule = plan.schedule
@@ -120,6 +123,10 @@ class Reactive(Search):
             and schedule.wall_time_s >= 0.9 * limit
         )
         return plan, cut
+
+    def _forbidden(self, state: State) -> frozenset[Attempt]:
+        """Attempts the plans from ``state`` may not make: none (the hedges forbid some)."""
+        return frozenset()
 
     def _fallback_for(self, domain: Domain) -> Planner:
         if self._fallback is None or self._fallback.domain is not domain:
