@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from hindsched.core.errors import ConfigError
@@ -26,12 +28,21 @@ def test_nothing_is_printed_unless_asked(capfd):
     assert (out, err) == ("", "")
 
 
+def _start_accepted(out: str, value: int | None = None) -> bool:
+    """Whether HiGHS's log says it accepted the MIP start: before 1.16.1 it printed "MIP start
+    solution is feasible, objective value is V"; 1.16.1 prints "Assessing feasibility of MIP
+    solution using ... tolerances of 1e-06: feasible" (without the value)."""
+    if "MIP start solution is feasible" in out:
+        return value is None or f"objective value is {value}" in out
+    return re.search(r"Assessing feasibility of MIP solution[^\n]*: feasible", out) is not None
+
+
 def test_the_log_shows_the_dispatch_schedule_handed_over(capfd):
     problem = kacem(1)
     result = HighsSolver({"log": True}).solve(problem)
     assert_valid(problem, result)
     out = capfd.readouterr().out
-    assert "MIP start solution is feasible" in out
+    assert _start_accepted(out)
 
 
 def test_a_valid_warm_start_becomes_the_incumbent(capfd):
@@ -39,7 +50,7 @@ def test_a_valid_warm_start_becomes_the_incumbent(capfd):
     given = dispatch_schedule(problem, "spt")
     HighsSolver({"log": True, "hint": False}).solve(problem, warm_start=given)
     out = capfd.readouterr().out
-    assert f"objective value is {given.makespan}" in out
+    assert _start_accepted(out, given.makespan)
 
 
 def test_the_thread_count_may_change_between_solves():
