@@ -7,15 +7,18 @@ through seeded scenarios (common random numbers): at every decision epoch one
 a ``start`` per assignment, an ``end`` or ``fail`` per task ending at the next
 epoch. It measures
 
-- next-action latency on a warm cell (every request after a cell's first), median
-  and 90th percentile, and the first decision's latency against its budget;
+- next-action latency on a warm cell (every request after a cell's first), median,
+  90th percentile, maximum and how many outlasted their budget, and the first
+  decision's latency against its budget (with the budget the search was left);
 - event posts per second (one client posting the run's events back to back, on
   fresh cells, and four clients at once);
 - after ``kill -9``: seconds from restarting the process to its first answer, and
   whether every cell's state and event log are as before (nothing lost).
 
-Latencies are wall clock as the client sees them, so they depend on the machine's
-load (say so when reporting). Numbers are printed and written as JSON, never asserted.
+Latencies are wall clock as the client sees them (request sent to reply read, with
+the package's standard-library client, :mod:`hindsched.service.client`), so they
+depend on the machine's load (say so when reporting). Numbers are printed and
+written as JSON, never asserted.
 
     python benchmarks/service.py --output /work/out/service/bench.json
 """
@@ -34,12 +37,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-import httpx
-
-from hindsched.core.domain import Outcome, Scenario
-from hindsched.core.dynamics import Event, apply_action, complete, make_action
 from hindsched.core.plugins import get_plugin
-from hindsched.core.state import State
+from hindsched.service.client import CellDriver, Client, ServiceError, TransportError, create_cell
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -80,60 +79,6 @@ class Server:
         self.proc.wait(30)
 
 
-class Controller:
-    """A cell controller running one scenario through a cell (the simulator's loop)."""
-
-    def __init__(self, client: httpx.Client, cell: int, problem: Any, domain: Any, seed: int):
-        self.c, self.cell, self.domain = client, cell, domain
-        self.scenario = Scenario(seed)
-        self.state = State.initial(problem)
-        self.truth: dict[str, Outcome] = {}
-        self.next_s: list[float] = []
-        self.decide_s: list[float] = []
-        self.post_s: list[float] = []
-        self.events: list[dict[str, Any]] = []
-
-    def post(self, event: dict[str, Any]) -> None:
-        began = time.perf_counter()
-        r = self.c.post(f"/cells/{self.cell}/events", json=event)
-        self.post_s.append(time.perf_counter() - began)
-        if r.status_code != 201:
-            raise SystemExit(f"benchmarks/service.py: event refused: {r.text}")
-        self.events.append(event)
-
-    def step(self, budget_s: float) -> None:
-        began = time.perf_counter()
-        r = self.c.get(f"/cells/{self.cell}/next", params={"budget_s": budget_s})
-        elapsed = time.perf_counter() - began
-        decision = r.json()
-        if decision["assignments"]:
-            self.next_s.append(elapsed)
-            self.decide_s.append(decision["wall_time_s"])
-            pairs = [(a["task"], a["agent"]) for a in decision["assignments"]]
-            self.state = apply_action(self.state, make_action(pairs))
-            for task, agent in pairs:
-                self.truth[task] = self.domain.realize(self.state, task, agent, self.scenario)
-                self.post({"type": "start", "task": task, "agent": agent, "time": self.state.time})
-        ends = {t: s + self.truth[t].duration for t, _, s in self.state.running}
-        t_next = min(ends.values())
-        events = sorted(
-            (Event(t, a, self.truth[t]) for t, a, _ in self.state.running if ends[t] == t_next),
-            key=lambda e: e.task,
-        )
-        for e in events:
-            event = {"type": "end" if e.outcome.nominal else "fail", "task": e.task}
-            event |= {"agent": e.agent, "time": t_next}
-            if e.outcome.detail:  # a failed test: the tasks it revealed
-                event["failed"] = list(e.outcome.detail)
-            self.post(event)
-            del self.truth[e.task]
-        self.state = complete(self.state, self.domain, t_next, events)
-
-    def run(self, first_budget: float, budget: float) -> None:
-        while not self.state.is_goal:
-            self.step(first_budget if not self.next_s else budget)
-
-
 def _domain(assemblies: int, seed: int) -> tuple[Any, Any]:
     domain = get_plugin("domain", "incapacitated")({"assemblies": assemblies, "seed": seed})
     return domain, domain.generate()
@@ -150,13 +95,13 @@ def replay_rate(
     posted = [0]
 
     def client() -> None:
-        with httpx.Client(base_url=url, timeout=120) as c:
+        with Client(url, timeout=120) as c:
             while True:
                 with lock:
                     if not work:
                         return
                     events = work.pop()
-                cell = c.post("/cells", json=body).json()["id"]
+                cell = create_cell(c, body)
                 for e in events:
                     r = c.post(f"/cells/{cell}/events", json=e)
                     if r.status_code != 201:
@@ -175,7 +120,7 @@ def replay_rate(
     return posted[0] / wall, posted[0] / max(1e-9, cpu_s(server.proc.pid) - cpu0)
 
 
-def snapshot(c: httpx.Client) -> list[Any]:
+def snapshot(c: Client) -> list[Any]:
     cells = c.get("/cells").json()
     return [
         (c.get(f"/cells/{x['id']}").json(), c.get(f"/cells/{x['id']}/events").json()) for x in cells
@@ -191,12 +136,12 @@ def cpu_s(pid: int) -> float:
 def restart(config: Path, db: Path, before: list[Any]) -> dict[str, Any]:
     """Restart on the same database; time to the first answer; whether all came back."""
     server = Server(config, db)
-    with httpx.Client(base_url=server.url, timeout=120) as c:
+    with Client(server.url, timeout=120) as c:
         while True:
             try:
                 if c.get("/cells").status_code == 200:
                     break
-            except httpx.TransportError:
+            except TransportError:
                 time.sleep(0.01)
         answered = time.perf_counter() - server.began
         answered_cpu = cpu_s(server.proc.pid)
@@ -234,20 +179,25 @@ def main(argv: list[str] | None = None) -> int:
         server = Server(config, db)
         domain, problem = _domain(assemblies, args.seed)
         first, warm, decide, posts, recorded = [], [], [], [], []
-        with httpx.Client(base_url=server.url, timeout=300) as c:
+        first_search, warm_search = [], []
+        with Client(server.url, timeout=300) as c:
             for run in range(args.runs):
-                cell = c.post("/cells", json=body).json()["id"]
-                ctl = Controller(c, cell, problem, domain, seed=run)
-                ctl.run(args.first_budget, args.budget)
+                try:
+                    ctl = CellDriver(c, create_cell(c, body), problem, domain, seed=run)
+                    ctl.run(args.first_budget, args.budget)
+                except ServiceError as err:
+                    raise SystemExit(f"benchmarks/service.py: {err}") from None
                 first.append(ctl.next_s[0])
                 warm += ctl.next_s[1:]
-                decide += ctl.decide_s[1:]
+                decide += [d["wall_time_s"] for d in ctl.decisions[1:]]
+                first_search.append(ctl.decisions[0]["search_budget_s"])
+                warm_search += [d["search_budget_s"] for d in ctl.decisions[1:]]
                 posts += ctl.post_s
                 recorded.append(ctl.events)
                 print(
                     f"{len(problem.tasks)} tasks, run {run}: makespan {ctl.state.time}, "
-                    f"{len(ctl.next_s)} decisions, first {ctl.next_s[0]:.2f} s, warm median "
-                    f"{statistics.median(ctl.next_s[1:]):.3f} s",
+                    f"{len(ctl.next_s)} decisions, first {ctl.next_s[0]:.3f} s, warm median "
+                    f"{statistics.median(ctl.next_s[1:]):.3f} s, max {max(ctl.next_s[1:]):.3f} s",
                     flush=True,
                 )
             rate1, cpu1 = replay_rate(server, body, recorded, 1)
@@ -262,11 +212,16 @@ def main(argv: list[str] | None = None) -> int:
         row = {
             "tasks": len(problem.tasks),
             "decisions": len(first) + len(warm),
-            "first_s": [round(x, 3) for x in first],
+            "first_s": [round(x, 4) for x in first],
             "first_budget_s": args.first_budget,
+            "first_search_budget_s": [round(x, 4) for x in first_search],
+            "first_over_budget": sum(x > args.first_budget for x in first),
             "warm_median_s": round(statistics.median(warm), 4),
             "warm_p90_s": round(q[8], 4),
+            "warm_max_s": round(max(warm), 4),
+            "warm_over_budget": sum(x > args.budget for x in warm),
             "warm_decide_median_s": round(statistics.median(decide), 4),
+            "warm_search_budget_median_s": round(statistics.median(warm_search), 4),
             "warm_budget_s": args.budget,
             "post_median_s": round(statistics.median(posts), 4),
             "events_per_s_1_client": round(rate1, 1),

@@ -1,8 +1,7 @@
-"""Driving a service cell like a cell controller, against a scenario (common random numbers).
+"""What the service tests share: the served config, the server as a process, a checker.
 
-The controller asks for the next action, posts a start per assignment, and, at
-the next end the scenario gives, posts an end or a fail per task ending then:
-the loop of :func:`hindsched.core.simulator.simulate`, through the API.
+Cells are driven like a cell controller by :class:`hindsched.service.client.CellDriver`
+(``Driver`` here), through the test client or over loopback with the package's client.
 """
 
 from __future__ import annotations
@@ -10,12 +9,14 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from hindsched.core.domain import Domain, Outcome, Scenario
-from hindsched.core.dynamics import Event, apply_action, complete, make_action
+from hindsched.core.domain import Domain
+from hindsched.core.dynamics import apply_action, make_action
 from hindsched.core.schedule import Assignment, Schedule, Status, check_schedule
 from hindsched.core.scheduling import determinize
-from hindsched.core.simulator import ExecutedTask, RunResult, check_execution
+from hindsched.core.simulator import check_execution
 from hindsched.core.state import State
+from hindsched.service.client import CellDriver as Driver
+from hindsched.service.client import Client
 
 ROOT = Path(__file__).resolve().parents[2]
 CELL = ROOT / "examples" / "cell.yaml"
@@ -33,65 +34,6 @@ def write_config(tmp_path: Path, text: str = CONFIG) -> Path:
     path = tmp_path / "serve.yaml"
     path.write_text(text.replace("CELL", str(CELL)))
     return path
-
-
-class Driver:
-    """Runs one scenario through a cell of a service (any client with get/post)."""
-
-    def __init__(self, client: Any, cell: int, problem: Any, domain: Domain, seed: int) -> None:
-        self.client, self.cell, self.domain = client, cell, domain
-        self.scenario = Scenario(seed)
-        self.state = State.initial(problem)
-        self.truth: dict[str, Outcome] = {}
-        self.result = RunResult(makespan=0)
-        self.decisions: list[dict[str, Any]] = []
-
-    def post(self, event: dict[str, Any]) -> dict[str, Any]:
-        r = self.client.post(f"/cells/{self.cell}/events", json=event)
-        assert r.status_code == 201, r.text
-        return r.json()
-
-    def step(self) -> None:
-        """One decision (when an agent can start) and the next epoch."""
-        r = self.client.get(f"/cells/{self.cell}/next")
-        assert r.status_code == 200, r.text
-        decision = r.json()
-        if decision["assignments"]:
-            self.decisions.append(decision)
-            pairs = [(a["task"], a["agent"]) for a in decision["assignments"]]
-            self.state = apply_action(self.state, make_action(pairs))
-            for task, agent in pairs:
-                self.truth[task] = self.domain.realize(self.state, task, agent, self.scenario)
-                self.post({"type": "start", "task": task, "agent": agent, "time": self.state.time})
-        ends = {t: s + self.truth[t].duration for t, _, s in self.state.running}
-        t_next = min(ends.values())
-        events = sorted(
-            (Event(t, a, self.truth[t]) for t, a, _ in self.state.running if ends[t] == t_next),
-            key=lambda e: e.task,
-        )
-        for e in events:
-            start = self.state.of(e.task).start
-            kind = self.state.problem.task(e.task).kind
-            self.result.schedule.append(
-                ExecutedTask(e.task, e.agent, start, t_next, e.outcome.label, kind)
-            )
-            event = {"type": "end" if e.outcome.nominal else "fail", "task": e.task}
-            event |= {"agent": e.agent, "time": t_next}
-            if e.outcome.detail:  # a failed test: the tasks it revealed
-                event["failed"] = list(e.outcome.detail)
-            self.post(event)
-            del self.truth[e.task]
-        self.state = complete(self.state, self.domain, t_next, events)
-
-    def run(self, max_steps: int = 500) -> RunResult:
-        """Until every task is done; the executed run."""
-        for _ in range(max_steps):
-            if self.state.is_goal:
-                break
-            self.step()
-        self.result.makespan = self.state.time
-        self.result.final_problem = self.state.problem
-        return self.result
 
 
 def check_planned(schedule: dict[str, Any], state: State, domain: Domain) -> list[str]:
@@ -149,10 +91,9 @@ class Server:
         self.url = "http://" + self.url
         self.started_s = time.monotonic() - began
 
-    def client(self) -> Any:
-        import httpx
-
-        return httpx.Client(base_url=self.url, timeout=120)
+    def client(self) -> Client:
+        """The package's client (standard library) on this server."""
+        return Client(self.url, timeout=120)
 
     def kill(self) -> None:
         """``kill -9``."""

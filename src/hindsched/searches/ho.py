@@ -64,6 +64,15 @@ from hindsched.searches.tree import ActionNode, PolicyTree, StateNode
 
 __all__ = ["HOOptions", "HindsightOptimization"]
 
+_MIN_CALL_S = 0.05
+"""Under a wall-clock budget, the least time limit a call of an iteration gets; an
+iteration whose calls cannot each have it (and their measured overhead) is not started."""
+
+_FIRST_RESERVE = 0.1
+"""Share of the time left that the root's first solve, cut to the budget, leaves at least
+for building its model and integrating its plan (as reactive replanning's reserve); more
+when a root solve of an earlier decision was seen to need more."""
+
 
 class HOOptions(PluginOptions):
     """Options of hindsight optimization. Budgets count reasoning-mechanism calls, as in
@@ -188,10 +197,12 @@ class HindsightOptimization(Search):
         calls0, hits0 = planner.calls, planner.hits
         tree = self._tree_for(state, domain)
         run = _Run(self.options, tree, planner, began)
+        run.root_overhead_s = getattr(self, "_root_overhead_s", 0.0)  # measured before
         if not tree.root.explored:
             run.recover(tree.root)
         run.explore()
         run.exploit()
+        self._root_overhead_s = run.root_overhead_s
         best = tree.best_action()
         if best is None:
             raise InvalidActionError(
@@ -337,6 +348,10 @@ class _Run:
         self.tree = tree
         self.planner = planner
         self.deadline = None if options.max_time_s is None else began + options.max_time_s
+        self.overhead_s = 0.0  # measured: how long an iteration's round outlasts its limit
+        self.root_overhead_s = 0.0  # measured: how long a root solve's iteration outlasts it
+        self.stopped = False  # an iteration was not started: no time left for its calls
+        self._limit: float | None = None  # the time limit of the calls under way
         self.counts = {
             "iterations": 0,
             "recovery": 0,
@@ -349,7 +364,19 @@ class _Run:
         }
 
     def out_of_time(self) -> bool:
-        return self.deadline is not None and time.perf_counter() > self.deadline
+        return self.deadline is not None and (self.stopped or time.perf_counter() > self.deadline)
+
+    def _rounds(self, calls: int) -> int:
+        """Rounds of ``calls`` independent calls (one after another on each worker)."""
+        return -(-calls // max(1, self.o.workers))
+
+    def _time_for(self, calls: int) -> bool:
+        """Whether ``calls`` can each have the least useful time limit (and their measured
+        overhead) before the deadline."""
+        if self.deadline is None:
+            return True
+        need = self._rounds(calls) * (_MIN_CALL_S + self.overhead_s)
+        return self.deadline - time.perf_counter() >= need
 
     def explore(self) -> None:
         """Exploration stage: all three mechanisms per selected contingency state."""
@@ -398,29 +425,67 @@ class _Run:
                 jobs.append(
                     ("prevention", root, Request(root.state, forbidden=forbid, warm_start=warm))
                 )
+        if root.explored and not self._time_for(len(jobs)):
+            self.stopped = True  # its calls would outlast the budget: the decision ends here
+            return
         self.counts["iterations"] += 1
         if not jobs or all(kind != "recovery" for kind, _, _ in jobs):
             # nothing will explore this state: take it out of selection
             tree.mark_dead(node)
+        first, began, solving = not root.explored, time.perf_counter(), self.planner.solve_time_s
         plans = self._plan_many([r for _, _, r in jobs])
         for (kind, start, _), plan in zip(jobs, plans, strict=True):
             self.counts[kind] += 1
             self._integrate(kind, start, plan)
+        self._measure(first, time.perf_counter() - began, self.planner.solve_time_s - solving, jobs)
+
+    def _measure(self, first: bool, elapsed: float, solving: float, jobs: list[Any]) -> None:
+        """What an iteration took beyond its calls' time limit (model building, plans,
+        integration): the overhead later iterations, and later root solves, reserve."""
+        limit = self._limit
+        if limit is None:
+            return
+        if first:  # a solve that ended early shows at least its plan's integration
+            self.root_overhead_s = max(self.root_overhead_s, elapsed - min(limit, solving))
+        else:
+            rounds = max(1, self._rounds(len(jobs)))
+            self.overhead_s = max(self.overhead_s, elapsed / rounds - limit)
+        self._limit = None
 
     def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
-        """Plans for ``requests``; under a wall-clock budget (anytime, issue 13) the calls
-        after the root's first share the time left, so a decision ends near its budget.
-        The root's first solve is never cut: it is the action there is to return."""
-        if self.deadline is None or not self.tree.root.explored:
+        """Plans for ``requests``; under a wall-clock budget (anytime, issue 13) no call
+        outlasts the budget by more than its measured overhead, so a decision ends within
+        it. The root's first solve, the action there is to return, is limited to the time
+        left (less a reserve); when the solver has no schedule by then, a dispatching
+        rule's plan is taken. The calls of an iteration share the time left (they run one
+        after another on one worker), less the overhead calls were seen to have."""
+        if self.deadline is None:
             return self.planner.plan_many(requests)
+        first = not self.tree.root.explored
         limit = self.planner.time_limit_s
-        rounds = -(-len(requests) // max(1, self.o.workers))  # calls one after another
-        left = max(0.05, (self.deadline - time.perf_counter()) / max(1, rounds))
-        self.planner.time_limit_s = left if limit is None else min(limit, left)
+        rounds = max(1, self._rounds(len(requests)))
+        left = self.deadline - time.perf_counter()
+        if first:
+            share = max(0.01, left - max(left * _FIRST_RESERVE, self.root_overhead_s))
+        else:
+            share = max(_MIN_CALL_S, left / rounds - self.overhead_s)
+        self._limit = share if limit is None else min(limit, share)
+        self.planner.time_limit_s = self._limit
         try:
-            return self.planner.plan_many(requests)
+            plans = self.planner.plan_many(requests)
         finally:
             self.planner.time_limit_s = limit
+        if first and plans and plans[0] is None:
+            plans[0] = self._fallback(requests[0])
+        return plans
+
+    def _fallback(self, request: Request) -> Plan | None:
+        """The dispatching rule's plan for ``request``: the solver had none in the time."""
+        dispatch = Planner(self.planner.domain, get_plugin("solver", "dispatch")({}))
+        plan = dispatch.plan_many([request])[0]
+        if plan is not None:
+            self.counts["fallback"] = 1
+        return plan
 
     def _integrate(self, kind: str, start: StateNode, plan: Plan | None) -> None:
         if plan is None:

@@ -6,10 +6,16 @@ through a dependency. Routes are plain functions, so FastAPI runs them in its
 thread pool: a long plan for one cell (under that cell's lock) does not block
 requests for another. Posting an event, a state update and one insert, runs on
 the event loop (no thread hop per event). Every refusal is a 4xx whose ``detail`` is one line.
+
+A ``next`` request's ``budget_s`` counts from its arrival, stamped by the outermost
+middleware, to the last byte of its reply (:mod:`hindsched.service.budget`): the
+middleware also reports when the reply was handed over, which measures the allowance
+kept back from later searches.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from importlib import resources
@@ -23,6 +29,7 @@ from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Redirect
 from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from hindsched.core.config import LoadedRun, load_run_config
 from hindsched.core.errors import HindschedError
@@ -94,6 +101,7 @@ def create_app(
     )
     _handlers(app)
     _routes(app)
+    app.add_middleware(_Clock)
     app.mount("/static", StaticFiles(directory=str(STATIC)), name="static")
     return app
 
@@ -118,6 +126,34 @@ def _handlers(app: FastAPI) -> None:
     @app.exception_handler(StarletteHTTPException)
     async def http(request: Request, err: StarletteHTTPException) -> JSONResponse:
         return JSONResponse({"detail": str(err.detail)}, status_code=err.status_code)
+
+
+_TIMING = "hindsched.timing"
+
+
+class _Clock:
+    """Stamps each HTTP request's arrival (``scope[_TIMING]["arrived"]``) and, once its
+    reply's last byte is handed to the server, calls ``scope[_TIMING]["replied"]`` if a
+    route set it (a pure ASGI middleware: no task or thread hop per request)."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        timing: dict[str, Any] = {"arrived": time.perf_counter()}
+        scope[_TIMING] = timing
+
+        async def timed_send(message: Message) -> None:
+            await send(message)
+            if message["type"] == "http.response.body" and not message.get("more_body"):
+                replied = timing.pop("replied", None)
+                if replied is not None:
+                    replied(time.perf_counter())
+
+        await self.app(scope, receive, timed_send)
 
 
 def get_cells(request: Request) -> Cells:
@@ -170,14 +206,23 @@ def _routes(app: FastAPI) -> None:
         cell_id: CellId,
         cells: CellsDep,
         background: BackgroundTasks,
+        request: Request,
         budget_s: Annotated[
             float | None,
-            Query(gt=0, le=3600, description="wall-clock seconds for the search (max_time_s)"),
+            Query(
+                gt=0,
+                le=3600,
+                description="wall-clock seconds from the request's arrival to the reply; "
+                "the search gets what is left (its max_time_s)",
+            ),
         ] = None,
     ) -> dict[str, Any]:
         """The joint action the idle agents should start now, with the alternatives the
         search weighed. Decided once per state: asking again returns the same answer."""
-        answer = cells.next_action(cell_id, budget_s)
+        timing = request.scope.get(_TIMING, {})
+        answer, decided = cells.next_action(cell_id, budget_s, timing.get("arrived"))
+        if decided is not None:
+            timing["replied"] = lambda sent: cells.replied(decided, sent)
         background.add_task(cells.flush_snapshot, cell_id)  # after the reply is sent
         return answer
 

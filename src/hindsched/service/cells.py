@@ -20,6 +20,7 @@ from __future__ import annotations
 import logging
 import pickle
 import threading
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -35,6 +36,7 @@ from hindsched.core.search import Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
 from hindsched.instances import load_instance
+from hindsched.service.budget import Lateness
 from hindsched.service.events import EventRefused, apply_event
 from hindsched.service.models import CellCreate, EventIn
 from hindsched.service.store import Store
@@ -121,10 +123,15 @@ def _build(spec: dict[str, Any]) -> _Plugins:
     return _Plugins(problem, domain, loaded.solver.create(), search, loaded.solver.create())
 
 
+def _budgeted(search: Search) -> bool:
+    """Whether the search takes a wall-clock budget (``max_time_s``)."""
+    return "max_time_s" in type(search).Options.model_fields
+
+
 @contextmanager
 def _budget(search: Search, budget_s: float | None) -> Iterator[None]:
     """The search's wall-clock budget (``max_time_s``) set to ``budget_s`` for one decision."""
-    if budget_s is None or "max_time_s" not in type(search).Options.model_fields:
+    if budget_s is None or not _budgeted(search):
         yield
         return
     kept = search.options
@@ -135,12 +142,18 @@ def _budget(search: Search, budget_s: float | None) -> Iterator[None]:
         search.options = kept
 
 
+def _search_budget(record: dict[str, Any]) -> float | None:
+    """The budget a stored decision's search had (older records: the request's)."""
+    return record["search_budget_s"] if "search_budget_s" in record else record["budget_s"]
+
+
 class Cells:
     """Every cell of the service, created or loaded from the store on demand."""
 
     def __init__(self, config: LoadedRun, store: Store) -> None:
         self.config = config
         self.store = store
+        self.lateness = Lateness()
         self._cells: dict[int, Cell] = {}
         self._lock = threading.Lock()
 
@@ -233,7 +246,7 @@ class Cells:
         stored: list[Any] = [*self.store.events(cell_id), (None, "")]
         for n, (body, received) in enumerate(stored):
             if n in redo:  # taken after the last snapshot: take it again, as then
-                with _budget(cell.search, cell.decisions[n]["budget_s"]):
+                with _budget(cell.search, _search_budget(cell.decisions[n])):
                     cell.search.decide(state, cell.domain, cell.solver)
             if body is None:
                 break
@@ -285,28 +298,45 @@ class Cells:
         return [{"seq": n + 1, **body, "received": r} for n, (body, r) in enumerate(items)]
 
     # -- decisions ----------------------------------------------------------------------------
-    def next_action(self, cell_id: int, budget_s: float | None) -> dict[str, Any]:
-        """The joint action to start now (decided once per state, then stored). The search's
+    def next_action(
+        self, cell_id: int, budget_s: float | None, arrived: float | None = None
+    ) -> tuple[dict[str, Any], tuple[float, float] | None]:
+        """The joint action to start now (decided once per state, then stored), and when
+        a search decided under ``budget_s``, its end and deadline (``perf_counter``), for
+        :meth:`replied` once the reply is sent. ``budget_s`` counts from ``arrived``, the
+        request's arrival (default: now): the search gets what is left, less the measured
+        allowance for the work after it (:mod:`hindsched.service.budget`). The search's
         snapshot is owed until :meth:`flush_snapshot` (after the reply) or the next decision."""
+        arrived = time.perf_counter() if arrived is None else arrived
         cell = self.get(cell_id)
         with cell.plan_lock:
             with cell.lock:
                 state, seq = cell.state, cell.seq
             stored = cell.decisions.get(seq)
             if stored is not None:
-                return {"cell": cell_id, **stored}
+                return {"cell": cell_id, **stored}, None
             idle = nothing_to_decide(state, seq, budget_s)
             if idle is not None:
-                return {"cell": cell_id, **idle}
+                return {"cell": cell_id, **idle}, None
             self._flush(cell)  # the previous decision's, if its reply never got to it
-            with _budget(cell.search, budget_s):
+            given = None
+            if budget_s is not None and _budgeted(cell.search):
+                given = self.lateness.search_budget(budget_s, time.perf_counter() - arrived)
+            began = time.perf_counter()
+            with _budget(cell.search, given):
                 decision = cell.search.decide(state, cell.domain, cell.solver)
-            record = decision_record(decision, state, seq, budget_s)
+            ended = time.perf_counter()
+            record = decision_record(decision, state, seq, budget_s, given)
             self.store.add_decision(cell_id, seq, record)
             with cell.lock:  # views read the decisions under it
                 cell.decisions[seq] = record
             cell.owed_snapshot = seq
-        return {"cell": cell_id, **record}
+        timing = None if given is None else (ended, began + given)
+        return {"cell": cell_id, **record}, timing
+
+    def replied(self, timing: tuple[float, float], sent: float) -> None:
+        """A decision's reply was handed to the server at ``sent``: its lateness measured."""
+        self.lateness.observe(*timing, sent)
 
     def flush_snapshot(self, cell_id: int) -> None:
         """Store the snapshot a decision of the cell still owes (a background task)."""

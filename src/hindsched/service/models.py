@@ -155,7 +155,14 @@ class NextAction(BaseModel):
     reason: str | None = Field(
         default=None, description="why there is nothing to start, when there is nothing"
     )
-    budget_s: float | None = Field(description="the wall-clock budget the search had")
+    budget_s: float | None = Field(
+        description="the request's wall-clock budget, counted from its arrival to the reply"
+    )
+    search_budget_s: float | None = Field(
+        default=None,
+        description="what the search had of it (max_time_s): budget_s less the request's "
+        "time before the search and the measured allowance for the work after it",
+    )
     wall_time_s: float = Field(description="planning time")
     stats: dict[str, Any] = Field(description="the search's statistics")
 

@@ -121,9 +121,16 @@ def _assignments(pairs: Any) -> list[dict[str, str]]:
     return [{"task": str(t), "agent": str(a)} for t, a in pairs]
 
 
-def decision_record(decision: Decision, state: State, seq: int, budget_s: float | None) -> dict:
+def decision_record(
+    decision: Decision,
+    state: State,
+    seq: int,
+    budget_s: float | None,
+    search_budget_s: float | None = None,
+) -> dict:
     """A decision as the service answers it (``Decision.stats["alternatives"]`` by the
-    convention the searches share, else the chosen action alone)."""
+    convention the searches share, else the chosen action alone), under the request's
+    ``budget_s`` of which the search had ``search_budget_s``."""
     stats = dict(decision.stats)
     chosen = _assignments(decision.action)
     expected = decision.expected_makespan
@@ -148,6 +155,7 @@ def decision_record(decision: Decision, state: State, seq: int, budget_s: float 
             "alternatives": alternatives,
             "reason": None,
             "budget_s": budget_s,
+            "search_budget_s": search_budget_s,
             "wall_time_s": round(decision.wall_time_s, 4),
             "stats": stats,
         }
@@ -175,6 +183,7 @@ def nothing_to_decide(state: State, seq: int, budget_s: float | None) -> dict | 
         if done
         else "no idle agent can start a ready task: wait for the next end",
         "budget_s": budget_s,
+        "search_budget_s": None,
         "wall_time_s": 0.0,
         "stats": {},
     }

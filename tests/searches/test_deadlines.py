@@ -1,0 +1,119 @@
+"""Searches under a wall-clock budget (``max_time_s``): an action whatever the budget, a sound
+fallback when the solver has nothing in the time, nothing changed when the budget does not bind.
+
+No timing is asserted (the machine is shared): what is checked is what the search did."""
+
+from __future__ import annotations
+
+import pytest
+
+from hindsched.core.dynamics import check_action, make_action
+from hindsched.core.plugins import get_plugin
+from hindsched.core.schedule import Schedule, Status, check_schedule
+from hindsched.core.scheduling import determinize
+from hindsched.core.solver import Solver
+from hindsched.core.state import State
+from hindsched.searches.ho import HindsightOptimization
+from hindsched.searches.planner import Planner
+from hindsched.solvers.cpsat import CpSatSolver
+from hindsched.solvers.dispatch import DispatchSolver
+
+HO = {"exploration_calls": 4, "exploitation_calls": 8}
+
+
+class _NothingWhenCut(Solver):
+    """cpsat, except that a call whose time limit is below its own finds no schedule (as a
+    solver cut short before its first solution); it records every limit."""
+
+    name = "nothing-when-cut"
+
+    def __init__(self) -> None:
+        super().__init__({"time_limit_s": 30})
+        self.inner = CpSatSolver({"workers": 1, "time_limit_s": 30, "max_deterministic_time": 0.3})
+        self.limits: list[float] = []
+
+    def _solve(self, problem, warm_start, time_limit_s):
+        self.limits.append(time_limit_s)
+        if time_limit_s < self.options.time_limit_s:
+            return Schedule(Status.UNKNOWN)
+        return self.inner._solve(problem, warm_start, time_limit_s)
+
+
+def _cell(assemblies: int = 1):
+    domain = get_plugin("domain", "incapacitated")({"assemblies": assemblies, "seed": 7})
+    return domain, State.initial(domain.generate())
+
+
+def _cpsat() -> CpSatSolver:
+    return CpSatSolver({"workers": 1, "time_limit_s": 30, "max_deterministic_time": 0.3})
+
+
+def _chosen_plan(ho: HindsightOptimization, state: State, action) -> Schedule:
+    """The schedule the tree holds for the chosen root action, from ``state``'s time."""
+    node = ho._tree.root.children[action]
+    return node.schedule.shifted(-state.time)
+
+
+def test_ho_with_a_tiny_budget_answers_a_valid_action_and_a_feasible_plan():
+    domain, state = _cell()
+    ho = HindsightOptimization({**HO, "max_time_s": 1e-3})
+    d = ho.decide(state, domain, _cpsat())
+    check_action(state, make_action(d.action))  # raises if invalid
+    schedule = _chosen_plan(ho, state, d.action)
+    assert check_schedule(determinize(state, domain), schedule) == []
+    starts_now = {(a.task, a.agent) for a in schedule.assignments if a.start == 0}
+    assert set(d.action) <= starts_now  # the action is the plan's first move
+    assert d.stats["budget_s"] == 1e-3 and d.stats["iterations"] == 1  # the root's solve only
+
+
+def test_ho_follows_the_dispatching_rule_when_the_cut_root_solve_finds_nothing():
+    domain, state = _cell()
+    solver = _NothingWhenCut()
+    ho = HindsightOptimization({**HO, "max_time_s": 0.5})
+    d = ho.decide(state, domain, solver)
+    assert solver.limits[0] < 0.5  # the root's first solve was cut to the budget
+    assert d.stats["fallback"] == 1
+    dispatch = Planner(domain, DispatchSolver()).plan(state)
+    assert dispatch is not None and d.action == dispatch.trajectory.actions[0]
+    check_action(state, make_action(d.action))
+    assert check_schedule(determinize(state, domain), _chosen_plan(ho, state, d.action)) == []
+
+
+def test_ho_under_call_budgets_keeps_the_solvers_own_limit_and_needs_no_fallback():
+    domain, state = _cell()
+    solver = _NothingWhenCut()
+    d = HindsightOptimization(HO).decide(state, domain, solver)
+    assert solver.limits and all(limit == 30 for limit in solver.limits)
+    assert "fallback" not in d.stats and d.stats["budget_s"] is None
+
+
+def test_a_budget_that_does_not_bind_changes_no_decision():
+    """With a work-limited solver, a wall-clock budget far above what the decision needs
+    gives the decision the call budgets give (the deadline logic only ever cuts)."""
+    domain, state = _cell()
+    free = HindsightOptimization(HO).decide(state, domain, _cpsat())
+    roomy = HindsightOptimization({**HO, "max_time_s": 3600}).decide(state, domain, _cpsat())
+    assert roomy.action == free.action
+    assert roomy.expected_makespan == free.expected_makespan
+    keys = ("iterations", "recovery", "mitigation", "prevention", "solver_calls", "root_costs")
+    assert {k: roomy.stats[k] for k in keys} == {k: free.stats[k] for k in keys}
+    assert roomy.stats["unexplored"] == 0
+
+
+@pytest.mark.parametrize(
+    "name,options",
+    [
+        ("ho", HO),
+        ("reactive", {}),
+        ("mcts", {"iterations": 100_000}),
+        ("lookahead", {}),
+        ("expectation", {"scenarios": 4}),
+    ],
+)
+def test_every_search_with_a_tiny_budget_answers_a_valid_action(name, options):
+    domain, state = _cell()
+    search = get_plugin("search", name)({**options, "max_time_s": 1e-3})
+    search.reset(0)
+    d = search.decide(state, domain, _cpsat())
+    check_action(state, make_action(d.action))
+    assert d.stats["budget_s"] == 1e-3
