@@ -16,7 +16,10 @@ method, but no policy is built beyond the first action. The candidate of
 lowest expected makespan is chosen.
 
 Anytime (issue 13): under ``max_time_s`` candidates are evaluated in order (the
-optimistic plan's first) until the budget runs out; stats report ``budget_s``,
+optimistic plan's first) until the budget runs out, every solver call is limited to
+the time left, the forbidding plans are not made once it is spent (nor the first
+candidate's rollouts: it keeps its plan's makespan), and a dispatching rule's plan
+stands in when the optimistic solve has nothing in time; stats report ``budget_s``,
 ``used_s``, ``unexplored`` (candidates left) and ``alternatives`` (the evaluated
 candidates with their expected makespans, best first).
 """
@@ -34,6 +37,7 @@ from hindsched.core.domain import Domain
 from hindsched.core.dynamics import Action, apply_action, make_action, transitions
 from hindsched.core.errors import InvalidActionError
 from hindsched.core.options import PluginOptions
+from hindsched.core.plugins import get_plugin
 from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
@@ -100,14 +104,15 @@ class Lookahead(Search):
         deadline = None if budget is None else began + budget
         planner = self._planner_for(domain, solver)
         calls0, hits0 = planner.calls, planner.hits
-        candidates = self._candidates(state, planner)
+        candidates = self._candidates(state, planner, deadline)
         if not candidates:
             raise InvalidActionError(
                 f"search lookahead: solver {solver.name} found no schedule at t={state.time}"
             )
         scored: list[tuple[float, Action]] = []
         for action, plan in candidates.items():  # the optimistic plan's action first
-            scored.append((self._evaluate(state, action, planner, plan), action))
+            value = self._evaluate(state, action, planner, plan, deadline, first=not scored)
+            scored.append((value, action))
             if deadline is not None and time.perf_counter() > deadline:
                 break
         scored.sort(key=lambda x: (x[0], x[1]))
@@ -134,10 +139,14 @@ class Lookahead(Search):
             self._planner = Planner(domain, solver, self.options.time_limit_s, self._pool)
         return self._planner  # type: ignore[return-value]
 
-    def _candidates(self, state: State, planner: Planner) -> dict[Action, Plan]:
+    def _candidates(
+        self, state: State, planner: Planner, deadline: float | None = None
+    ) -> dict[Action, Plan]:
         """First actions of the optimistic plan, of plans forbidding one of its moves, and
         of delays of its risky attempts (each with the plan that warm-starts its rollouts)."""
-        base = planner.plan(state)
+        base = _within(planner, deadline, [Request(state)])[0]
+        if base is None and deadline is not None:  # nothing in time: the dispatching rule's
+            base = Planner(planner.domain, get_plugin("solver", "dispatch")({})).plan(state)
         if base is None:
             return {}
         first = base.trajectory.actions[0] if base.trajectory.steps else ()
@@ -145,7 +154,9 @@ class Lookahead(Search):
         requests = [
             Request(state, forbidden=frozenset({pair}), warm_start=base.schedule) for pair in first
         ]
-        for plan in planner.plan_many(requests):
+        if _late(deadline):
+            requests = []
+        for plan in _within(planner, deadline, requests):
             if len(found) >= self.options.max_candidates:
                 break
             if plan is not None and plan.trajectory.steps:
@@ -159,28 +170,41 @@ class Lookahead(Search):
                 delays += 1
         return found
 
-    def _evaluate(self, state: State, action: Action, planner: Planner, plan: Plan) -> float:
-        """Expected makespan over the next epoch's outcomes, optimistic beyond."""
+    def _evaluate(
+        self,
+        state: State,
+        action: Action,
+        planner: Planner,
+        plan: Plan,
+        deadline: float | None = None,
+        first: bool = False,
+    ) -> float:
+        """Expected makespan over the next epoch's outcomes, optimistic beyond. Under a
+        deadline, the first candidate keeps its plan's makespan when the budget leaves no
+        rollout."""
         started = apply_action(state, action)
-        if not started.running:
+        if not started.running or _late(deadline):
             return float(plan.makespan)
         outcomes = transitions(started, planner.domain)[: self.options.max_outcomes]
-        rollouts = planner.plan_many(
-            [Request(tr.state, warm_start=plan.schedule) for tr in outcomes]
+        rollouts = _within(
+            planner, deadline, [Request(tr.state, warm_start=plan.schedule) for tr in outcomes]
         )
         weight = total = 0.0
         for tr, rollout in zip(outcomes, rollouts, strict=True):
             if rollout is None:
                 continue
             weight += tr.probability
-            total += tr.probability * (rollout.makespan + self._risk(rollout, planner))
-        return total / weight if weight > 0 else float("inf")
+            risk = self._risk(rollout, planner, deadline)
+            total += tr.probability * (rollout.makespan + risk)
+        if weight > 0:
+            return total / weight
+        return float(plan.makespan) if first and deadline is not None else float("inf")
 
-    def _risk(self, rollout: Plan, planner: Planner) -> float:
+    def _risk(self, rollout: Plan, planner: Planner, deadline: float | None = None) -> float:
         """First-order expected delay of the contingencies an optimistic rollout runs into:
         each alternative outcome along it, weighted by its probability at that step,
         valued by an optimistic rollout from the contingency state (one at a time)."""
-        if self.options.rollout_contingencies == 0:
+        if self.options.rollout_contingencies == 0 or _late(deadline):
             return 0.0
         branches = []
         for step in rollout.trajectory.steps:
@@ -192,14 +216,33 @@ class Lookahead(Search):
                     branches.append(tr)
         branches.sort(key=lambda tr: -tr.probability)
         branches = branches[: self.options.rollout_contingencies]
-        plans = planner.plan_many(
-            [Request(tr.state, warm_start=rollout.schedule) for tr in branches]
+        plans = _within(
+            planner, deadline, [Request(tr.state, warm_start=rollout.schedule) for tr in branches]
         )
         return math.fsum(
             tr.probability * max(0.0, p.makespan - rollout.makespan)
             for tr, p in zip(branches, plans, strict=True)
             if p is not None
         )
+
+
+def _late(deadline: float | None) -> bool:
+    return deadline is not None and time.perf_counter() > deadline
+
+
+def _within(planner: Planner, deadline: float | None, requests: list[Request]) -> list[Plan | None]:
+    """``planner.plan_many(requests)``, under a deadline with the calls sharing the time
+    left (they run one after another on each worker; 10 ms each at least)."""
+    if deadline is None or not requests:
+        return planner.plan_many(requests)
+    limit = planner.time_limit_s
+    rounds = -(-len(requests) // max(1, planner.pool.workers))
+    left = max(0.01, (deadline - time.perf_counter()) / rounds)
+    planner.time_limit_s = left if limit is None else min(limit, left)
+    try:
+        return planner.plan_many(requests)
+    finally:
+        planner.time_limit_s = limit
 
 
 def _risky(state: State, domain: Domain, task: str, agent: str) -> bool:
