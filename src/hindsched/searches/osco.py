@@ -56,6 +56,7 @@ from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import Phase, State
+from hindsched.solvers.dispatch import dispatch_schedule
 
 __all__ = ["Consensus", "Expectation", "OSCOOptions", "Regret"]
 
@@ -93,6 +94,7 @@ class _Solves:
     def __init__(self, solver: Solver, time_limit_s: float | None) -> None:
         self.solver = solver
         self.time_limit_s = time_limit_s
+        self.deadline: float | None = None  # a decision's, under max_time_s
         self._cache: dict[SchedulingProblem, Schedule] = {}
         self.calls = 0
         self.hits = 0
@@ -104,8 +106,15 @@ class _Solves:
             return cached
         if len(self._cache) >= _CACHE_SIZE:
             self._cache.clear()
-        schedule = self.solver.solve(problem, None, self.time_limit_s)
-        self._cache[problem] = schedule
+        limit, cut = self.time_limit_s, False
+        deadline = getattr(self, "deadline", None)  # (absent from older snapshots)
+        if deadline is not None:  # limited to the time left (a cut result is not kept)
+            own = limit if limit is not None else float(self.solver.options.time_limit_s)
+            left = max(0.01, deadline - time.perf_counter())
+            limit, cut = min(own, left), left < own
+        schedule = self.solver.solve(problem, None, limit)
+        if not cut:
+            self._cache[problem] = schedule
         self.calls += 1
         return schedule
 
@@ -148,10 +157,14 @@ class OnlineStochastic(Search):
         calls0, hits0 = solves.calls, solves.hits
         rng = np.random.default_rng([self.options.seed, self._run_seed, self._decisions])
         self._decisions += 1
-        optimistic = self._optimistic(state, domain, solves)
-        rnd = self._sample(state, domain, rng, solves, deadline)
-        rnd.candidates = self._candidates(rnd, optimistic)
-        self.evaluate(rnd, domain, solves, deadline)
+        solves.deadline = deadline
+        try:
+            optimistic = self._optimistic(state, domain, solves)
+            rnd = self._sample(state, domain, rng, solves, deadline)
+            rnd.candidates = self._candidates(rnd, optimistic)
+            self.evaluate(rnd, domain, solves, deadline)
+        finally:
+            solves.deadline = None
         ranked = self.rank(rnd, optimistic)
         action, value = ranked[0]
         stats = {
@@ -179,6 +192,8 @@ class OnlineStochastic(Search):
     def _optimistic(self, state: State, domain: Domain, solves: _Solves) -> Action:
         """The first action of the most-likely plan (what reactive replanning would start)."""
         schedule = solves(determinize(state, domain))
+        if not schedule.has_solution and solves.deadline is not None:
+            schedule = dispatch_schedule(determinize(state, domain))  # nothing in time
         if not schedule.has_solution:
             raise InvalidActionError(
                 f"search {self.name}: solver {solves.solver.name} found no schedule at "
@@ -262,10 +277,10 @@ class Expectation(OnlineStochastic):
     ) -> None:
         rnd.values = {a: [] for a in rnd.candidates}
         for i in range(len(rnd.scenarios)):
-            if _late(deadline) and i > 0:
-                rnd.unexplored += (len(rnd.scenarios) - i) * len(rnd.candidates)
-                return
-            for a in rnd.candidates:
+            for k, a in enumerate(rnd.candidates):
+                if _late(deadline):  # the rule decides on the scenarios every candidate had
+                    rnd.unexplored += (len(rnd.scenarios) - i) * len(rnd.candidates) - k
+                    return
                 rnd.values[a].append(self.step_optimum(rnd, domain, solves, a, i))
 
 
