@@ -95,9 +95,8 @@ def test_the_allowance_is_the_largest_recent_lateness():
 
 
 def test_the_client_reports_refusals_and_a_missing_server_in_one_line(app):
-    with TestClient(app) as c:
-        with pytest.raises(ServiceError) as refused:
-            create_cell(c, {"search": {"name": "nope"}})
+    with TestClient(app) as c, pytest.raises(ServiceError) as refused:
+        create_cell(c, {"search": {"name": "nope"}})
     assert refused.value.status == 422 and "nope" in str(refused.value)
     assert "\n" not in str(refused.value)
     with socket.socket() as s:  # a port nobody listens on
