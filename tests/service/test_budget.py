@@ -50,7 +50,7 @@ def test_the_search_gets_what_is_left_of_the_requests_budget(app, monkeypatch):
         # at least the 0.2 s spent, and the allowance before any measurement, were kept back
         assert MIN_SEARCH_S < given <= 1.0 - 0.2 - lateness.initial_s
         assert nxt["stats"]["budget_s"] == given  # what the search had as its max_time_s
-        # the reply's lateness was measured once it was sent, and is the allowance now
+        # the reply's tail was measured once it was sent, and is the allowance now
         (late,) = lateness.samples
         assert late > 0 and lateness.allowance() == late
         # a stored answer takes no search: nothing more measured
@@ -80,15 +80,15 @@ def test_without_a_budget_the_search_has_none(app):
         assert app.state.cells.lateness.samples == ()
 
 
-def test_the_allowance_is_the_largest_recent_lateness():
+def test_the_allowance_is_the_largest_recent_tail():
     lateness = Lateness(initial_s=0.05, window=3)
     assert lateness.allowance() == 0.05  # nothing measured yet
-    lateness.observe(search_end=10.0, deadline=10.5, sent=10.01)  # ended early: from its end
+    lateness.observe(search_end=10.0, sent=10.01)
     assert lateness.allowance() == pytest.approx(0.01)
-    lateness.observe(search_end=20.1, deadline=20.0, sent=20.12)  # overran: from its deadline
+    lateness.observe(search_end=20.0, sent=20.12)
     assert lateness.allowance() == pytest.approx(0.12)
-    for t in (30.0, 40.0, 50.0):  # the overrun leaves the window
-        lateness.observe(search_end=t, deadline=t + 1, sent=t + 0.02)
+    for t in (30.0, 40.0, 50.0):  # the long tail leaves the window
+        lateness.observe(search_end=t, sent=t + 0.02)
     assert lateness.allowance() == pytest.approx(0.02)
     assert lateness.search_budget(0.25, 0.03) == pytest.approx(0.2)
     assert lateness.search_budget(0.25, 0.5) == MIN_SEARCH_S

@@ -3,17 +3,18 @@
 A request with ``budget_s`` S is to be answered within S of its arrival. Its search
 gets what is left of S once the request's own work so far is paid (waiting for the
 cell, loading it, storing the previous decision's snapshot), less an allowance for
-what follows the search's budget: the search's overrun (a solve that ends a little
-after its limit, the statistics) and the service's work on the answer (the record,
-storing it, validating and serialising the reply, writing it to the socket).
+the service's work after the decision (the record, storing it, validating and
+serialising the reply, writing it to the socket). The search keeps its own budget
+(``max_time_s``: each search's deadline logic).
 
 The allowance is measured, not guessed: every decision taken under a budget reports
-its *lateness*, the time from the search's deadline — or from the search's end, when
-it ended before its deadline (its call budget spent) — to the reply's last byte
-handed to the server; the allowance is the largest lateness of the service's recent
-decisions (``window``), or ``initial_s`` before there is any. A request whose budget
-is spent before its search starts gives the search :data:`MIN_SEARCH_S`: its
-quickest answer (the first solve, or a dispatching rule's schedule).
+its *tail*, the time from the search's return to the reply's last byte handed to the
+server; the allowance is the largest tail of the service's recent decisions
+(``window``), or ``initial_s`` before there is any. (Not the lateness after the
+search's deadline: a search given almost nothing overruns by its least work, and an
+allowance grown from that would leave the next searches almost nothing in turn.) A
+request whose budget is spent before its search starts gives the search
+:data:`MIN_SEARCH_S`: its quickest answer (the first solve, or a dispatching rule's schedule).
 """
 
 from __future__ import annotations
@@ -28,22 +29,22 @@ MIN_SEARCH_S = 0.001
 
 
 class Lateness:
-    """The measured allowance for the work after a search's budget (thread-safe)."""
+    """The measured allowance for the service's work after a decision (thread-safe)."""
 
     def __init__(self, initial_s: float = 0.05, window: int = 32) -> None:
         self.initial_s = initial_s
         self._seen: deque[float] = deque(maxlen=window)
         self._lock = threading.Lock()
 
-    def observe(self, search_end: float, deadline: float, sent: float) -> None:
-        """A decision's search ended at ``search_end`` (its deadline: ``deadline``) and its
-        reply was handed over at ``sent`` (``time.perf_counter`` readings)."""
+    def observe(self, search_end: float, sent: float) -> None:
+        """A decision's search returned at ``search_end`` and its reply was handed over at
+        ``sent`` (``time.perf_counter`` readings)."""
         with self._lock:
-            self._seen.append(sent - min(search_end, deadline))
+            self._seen.append(sent - search_end)
 
     @property
     def samples(self) -> tuple[float, ...]:
-        """The lateness of the recent decisions, oldest first."""
+        """The tails of the recent decisions, oldest first."""
         with self._lock:
             return tuple(self._seen)
 

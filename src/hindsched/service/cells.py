@@ -300,9 +300,9 @@ class Cells:
     # -- decisions ----------------------------------------------------------------------------
     def next_action(
         self, cell_id: int, budget_s: float | None, arrived: float | None = None
-    ) -> tuple[dict[str, Any], tuple[float, float] | None]:
+    ) -> tuple[dict[str, Any], float | None]:
         """The joint action to start now (decided once per state, then stored), and when
-        a search decided under ``budget_s``, its end and deadline (``perf_counter``), for
+        a search decided under ``budget_s``, the time it returned (``perf_counter``), for
         :meth:`replied` once the reply is sent. ``budget_s`` counts from ``arrived``, the
         request's arrival (default: now): the search gets what is left, less the measured
         allowance for the work after it (:mod:`hindsched.service.budget`). The search's
@@ -322,7 +322,6 @@ class Cells:
             given = None
             if budget_s is not None and _budgeted(cell.search):
                 given = self.lateness.search_budget(budget_s, time.perf_counter() - arrived)
-            began = time.perf_counter()
             with _budget(cell.search, given):
                 decision = cell.search.decide(state, cell.domain, cell.solver)
             ended = time.perf_counter()
@@ -331,12 +330,11 @@ class Cells:
             with cell.lock:  # views read the decisions under it
                 cell.decisions[seq] = record
             cell.owed_snapshot = seq
-        timing = None if given is None else (ended, began + given)
-        return {"cell": cell_id, **record}, timing
+        return {"cell": cell_id, **record}, (None if given is None else ended)
 
-    def replied(self, timing: tuple[float, float], sent: float) -> None:
-        """A decision's reply was handed to the server at ``sent``: its lateness measured."""
-        self.lateness.observe(*timing, sent)
+    def replied(self, search_end: float, sent: float) -> None:
+        """A decision's reply was handed to the server at ``sent``: its tail measured."""
+        self.lateness.observe(search_end, sent)
 
     def flush_snapshot(self, cell_id: int) -> None:
         """Store the snapshot a decision of the cell still owes (a background task)."""
