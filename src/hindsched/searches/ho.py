@@ -115,6 +115,11 @@ class HOOptions(PluginOptions):
         default="min",
         description="a state's cost: min over actions (eq. 15) or its most visited action's",
     )
+    leaf_priority: Literal["probability", "impact"] = Field(
+        default="impact",
+        description="leaves selected by path probability (the paper) or by probability x the "
+        "outcome's estimated value gap (needs unexplored: estimate)",
+    )
     ucb_relative: bool = Field(
         default=True, description="scale ucb_c by the root's cost (false: the paper's term)"
     )
@@ -315,7 +320,12 @@ class HindsightOptimization(Search):
                 if node is not None and node.explored and not node.dead:
                     return PolicyTree.rerooted(old, node)
         return PolicyTree(
-            state, domain, self.options.backup, self._estimator(domain), self.options.min_path_prob
+            state,
+            domain,
+            self.options.backup,
+            self._estimator(domain),
+            self.options.min_path_prob,
+            self.options.leaf_priority,
         )
 
     def _estimator(self, domain: Domain) -> Callable[[State], float | None] | None:

@@ -40,6 +40,7 @@ class StateNode:
         "raw_estimate",
         "state",
         "visits",
+        "weight",
     )
 
     def __init__(
@@ -60,6 +61,13 @@ class StateNode:
         self.dead = False
         self.best_leaf: StateNode | None = None
         self.raw_estimate: float | None = None
+        self.weight = 1.0  # how much this outcome moves its action's value (leaf priority)
+
+    @property
+    def priority(self) -> float:
+        """Selection priority of this node as a leaf: its path probability, times its
+        outcome's weight when the tree weighs outcomes by their impact."""
+        return self.path_prob * self.weight
 
     @property
     def explored(self) -> bool:
@@ -125,11 +133,13 @@ class PolicyTree:
         backup: str = "min",
         estimator: Callable[[State], float | None] | None = None,
         min_path_prob: float = 0.0,
+        leaf_priority: str = "probability",
     ) -> None:
         self.domain = domain
         self.backup_rule = backup
         self.estimator = estimator
         self.min_path_prob = min_path_prob
+        self.leaf_priority = leaf_priority
         self.floor = min_path_prob
         self.root = StateNode(root)
         self.state_nodes = 1
@@ -143,6 +153,7 @@ class PolicyTree:
         tree.backup_rule = old.backup_rule
         tree.estimator = old.estimator
         tree.min_path_prob = old.min_path_prob
+        tree.leaf_priority = old.leaf_priority
         tree.floor = old.min_path_prob * node.path_prob  # path probabilities stay absolute
         tree.root = node
         node.parent = None
@@ -209,6 +220,8 @@ class PolicyTree:
                 child.raw_estimate = self.estimator(tr.state)
             act.children[tr.state] = child
             self.state_nodes += 1
+        if self.leaf_priority == "impact":
+            _weigh(act)
         return act
 
     def mark_dead(self, node: StateNode) -> None:
@@ -284,8 +297,32 @@ def _lower_bound(a: ActionNode, log_n: float, c: float) -> float:
 
 def _leaf_priority(child: StateNode) -> float:
     if not child.explored:
-        return child.path_prob
-    return child.best_leaf.path_prob if child.best_leaf is not None else -1.0
+        return child.priority
+    return child.best_leaf.priority if child.best_leaf is not None else -1.0
+
+
+MIN_WEIGHT = 1.0
+"""The weight of an outcome whose estimate is its action's mean (one time unit): an
+outcome that changes nothing is still explored, after those that change more."""
+
+
+def _weigh(act: ActionNode) -> None:
+    """Weigh each outcome of ``act`` by how far its estimated makespan lies from the
+    probability-weighted mean of its siblings' estimates: a failure off the critical path
+    (estimated like success) cannot change which action is best; one that delays the
+    goal can. ``prob × weight`` is the outcome's share of the action's spread, so the
+    calls go to outcomes that can change the decision (issue 11: probability × value
+    gap), not to the merely likely ones. Without estimates the weights stay 1
+    (probability alone)."""
+    known = [c for c in act.children.values() if c.raw_estimate is not None]
+    if len(known) < 2:
+        return
+    total = math.fsum(c.prob for c in known)
+    if total <= 0:
+        return
+    mean = math.fsum(c.prob * c.raw_estimate for c in known) / total  # type: ignore[operator]
+    for c in known:
+        c.weight = max(MIN_WEIGHT, abs(c.raw_estimate - mean))  # type: ignore[operator]
 
 
 def _update_state(node: StateNode, backup: str) -> None:
@@ -299,7 +336,7 @@ def _update_state(node: StateNode, backup: str) -> None:
         elif acts:
             node.cost = min(a.cost for a in acts)  # type: ignore[type-var]
     leaves = [a.best_leaf for a in node.children.values() if a.best_leaf is not None]
-    node.best_leaf = max(leaves, key=lambda n: n.path_prob) if leaves else None
+    node.best_leaf = max(leaves, key=lambda n: n.priority) if leaves else None
 
 
 def _estimated(act: ActionNode) -> list[tuple[float, float]]:
@@ -336,6 +373,6 @@ def _update_action(act: ActionNode, floor: float = 0.0) -> None:
         candidate = c if not c.explored else c.best_leaf
         if candidate is None or candidate.path_prob < floor:
             continue  # too unlikely to spend a solver call on
-        if best is None or candidate.path_prob > best.path_prob:
+        if best is None or candidate.priority > best.priority:
             best = candidate
     act.best_leaf = best
