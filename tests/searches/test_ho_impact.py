@@ -1,4 +1,4 @@
-"""Leaf selection by impact (issue 11): calls go to outcomes that can change the value."""
+"""Leaf selection by impact and prevention relative to the incumbent (issue 11)."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ from hindsched.core.htn import Leaf, Par
 from hindsched.core.model import Agent, Problem, Task
 from hindsched.core.simulator import check_execution, simulate
 from hindsched.core.state import State
-from hindsched.searches.ho import HindsightOptimization
-from hindsched.searches.planner import Planner
+from hindsched.searches.ho import HindsightOptimization, _avoided, _root_action
+from hindsched.searches.planner import Planner, Request
 from hindsched.searches.tree import PolicyTree
 from hindsched.solvers.cpsat import CpSatSolver
 from searches.toy import Stall, prevention_problem
@@ -81,6 +81,7 @@ PAPER = {
     "reuse_tree": False,
     "min_path_prob": 0.0,
     "ucb_relative": False,
+    "prevention_base": "path",
 }
 
 
@@ -112,3 +113,50 @@ def test_impact_runs_are_feasible_and_reproducible(seed):
     assert [s["root_costs"] for s in results[0].stats] == [
         s["root_costs"] for s in results[1].stats
     ]
+
+
+def two_risks() -> Problem:
+    # X and Y: each on its robot fails with 0.3, or on the human never (slower)
+    return Problem(
+        "two-risks",
+        (Agent("R1"), Agent("R2"), Agent("H1", "human")),
+        (
+            Task("X", {"R1": 10, "H1": 12}, failure={"R1": 0.3}),
+            Task("Y", {"R2": 10, "H1": 12}, failure={"R2": 0.3}),
+        ),
+        Par((Leaf("X"), Leaf("Y"))),
+    )
+
+
+def test_prevention_below_a_prevented_action_keeps_what_it_avoids():
+    domain = Stall()
+    planner = Planner(domain, CpSatSolver({"workers": 1}))
+    root = State.initial(two_risks())
+    tree = PolicyTree(root, domain)
+    safe_x = planner.plan_many([Request(root, forbidden=frozenset({("X", "R1")}))])[0]
+    tree.integrate(tree.root, safe_x.trajectory, safe_x.schedule)
+    (act,) = tree.root.children.values()
+    assert ("X", "H1") in act.action  # the prevention plan gives X to the human
+    assert _avoided(root, act) == frozenset({("X", "R1")})
+    # the contingency below it: Y fails on R2; preventing it keeps X off R1 as well
+    leaf = next(c for c in act.children.values() if failed(c) == {"Y"})
+    assert _root_action(leaf) is act and _root_action(tree.root) is None
+    optimistic = planner.plan(root)
+    tree.integrate(tree.root, optimistic.trajectory, optimistic.schedule)
+    risky = tree.root.children[optimistic.trajectory.actions[0]]
+    assert _avoided(root, risky) == frozenset()  # both on the robots: nothing avoided
+
+
+@pytest.mark.parametrize("base", ["path", "incumbent"])
+def test_both_prevention_bases_give_feasible_reproducible_runs(base):
+    problem, domain = two_risks(), Stall()
+    solver = CpSatSolver({"workers": 1, "max_deterministic_time": 1.0, "time_limit_s": 30})
+    options = {"exploration_calls": 4, "exploitation_calls": 8, "prevention_base": base}
+    for seed in range(3):
+        results = [
+            simulate(problem, domain, HindsightOptimization(options), solver, Scenario(seed))
+            for _ in range(2)
+        ]
+        for r in results:
+            assert check_execution(r) == []
+        assert results[0].makespan == results[1].makespan

@@ -50,6 +50,7 @@ PAPER = {  # Alg. 2 and eq. (15) as written
     "reuse_tree": False,
     "min_path_prob": 0.0,
     "ucb_relative": False,
+    "prevention_base": "path",
 }
 
 

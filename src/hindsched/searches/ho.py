@@ -2,8 +2,10 @@
 
 The first determinization is the most likely one from the root; its schedule,
 replayed into a trajectory, seeds the policy tree. Then, per iteration, a
-contingency state is selected (lower confidence bound at state nodes, most
-probable unexplored leaf at action nodes) and reasoned about in hindsight:
+contingency state is selected (lower confidence bound at state nodes; at action
+nodes the unexplored leaf of highest path probability × estimated value gap,
+``leaf_priority: impact``, the default, or of highest path probability alone, the
+paper's ``probability``) and reasoned about in hindsight:
 
 - recovery (eq. 12): re-plan from the contingency state;
 - mitigation (eq. 13): re-plan from the root knowing the failures on its path;
@@ -14,7 +16,8 @@ The trajectories are merged into the tree and costs backed up (eq. 15). The
 exploration stage uses all three mechanisms, the exploitation stage recovery
 only. The root action of lowest expected makespan is returned (``value: tree``, the
 default; with ``unexplored: ignore``, ``reuse_tree: false``, ``min_path_prob: 0`` and
-``ucb_relative: false`` it is Algorithm 2 as written).
+``ucb_relative: false`` it is Algorithm 2 as written: without estimates every outcome
+weighs 1, so the leaf priority is the path probability whatever ``leaf_priority`` says).
 
 With ``value: scenarios`` the root decision is made on a common footing instead: the same
 three mechanisms make candidate root plans — the optimistic plan (eq. 12 from
@@ -119,6 +122,11 @@ class HOOptions(PluginOptions):
         default="impact",
         description="leaves selected by path probability (the paper) or by probability x the "
         "outcome's estimated value gap (needs unexplored: estimate)",
+    )
+    prevention_base: Literal["path", "incumbent"] = Field(
+        default="incumbent",
+        description="prevention (eq. 14) forbids the failures on the selected path (path: the "
+        "paper), or those and every risky attempt the path's root action already avoids",
     )
     ucb_relative: bool = Field(
         default=True, description="scale ucb_c by the root's cost (false: the paper's term)"
@@ -404,6 +412,8 @@ class _Run:
             if mitigate and failing:
                 jobs.append(("mitigation", root, Request(root.state, failing, warm_start=warm)))
             forbid = _preventable(root.state, failing) if prevent else frozenset()
+            if forbid and self.o.prevention_base == "incumbent":
+                forbid |= _avoided(root.state, _root_action(node))
             if forbid:
                 jobs.append(
                     ("prevention", root, Request(root.state, forbidden=forbid, warm_start=warm))
@@ -705,6 +715,34 @@ def _risky(root: State) -> frozenset[Attempt]:
         risky = {a for a in task.durations if task.failure_prob(a) > 0}
         if risky and len(risky) < len(task.durations):
             out.update((task_id, a) for a in risky)
+    return frozenset(out)
+
+
+def _root_action(node: StateNode) -> ActionNode | None:
+    """The root's action on the path to ``node`` (None for the root itself)."""
+    act = node.parent
+    while act is not None and act.parent.parent is not None:
+        act = act.parent.parent
+    return act
+
+
+def _avoided(root: State, act: ActionNode | None) -> frozenset[Attempt]:
+    """The risky attempts that ``act``'s plan avoids: pending tasks it gives to an agent
+    that cannot fail them although an agent that can is capable. A prevention plan for a
+    contingency below ``act`` keeps them avoided (prevention relative to the incumbent), so
+    insurance builds up failure by failure instead of trading one failure for another."""
+    if act is None or act.schedule is None:
+        return frozenset()
+    problem = root.problem
+    pending = set(root.pending)
+    out = set()
+    for a in act.schedule.assignments:
+        if a.task not in pending or a.task not in problem.task_index:
+            continue
+        task = problem.task(a.task)
+        if task.failure_prob(a.agent) > 0:
+            continue
+        out.update((a.task, r) for r in task.durations if task.failure_prob(r) > 0)
     return frozenset(out)
 
 

@@ -1,0 +1,114 @@
+"""The evaluation table of docs/sections/ho.md from committed runs and bounds.
+
+    python docs/data/ho-2026-12-17/room.py RUNS_DIR [BASELINE_DIR ...] [--method ho]
+
+Every runs.jsonl(.gz) and bounds.jsonl(.gz) of the directories is read; runs are paired
+by (case, run) (common random numbers: same index, same instance and scenario). For each
+method other than ``--baseline`` it prints the paired ``baseline − method`` (mean ± s.e.,
+two-sided paired t p-value, better / same / worse), the captured share of the room
+``Σ(baseline − method) / Σ(baseline − bound)`` over the runs that have a proven bound,
+failures per run and the planning time per decision (the runs record each run's median
+and maximum decision time: the table gives the median of the per-run medians, and the
+median, 95th percentile and maximum of the per-run maxima, an upper bound of the
+decisions' own 95th percentile). Where a baseline appears in several directories, their
+makespans must agree run by run (the check that they are the same scenarios).
+"""
+
+from __future__ import annotations
+
+import argparse
+import gzip
+import json
+import math
+import statistics
+import sys
+from pathlib import Path
+
+
+def _lines(path: Path) -> list[dict]:
+    opener = gzip.open if path.suffix == ".gz" else open
+    with opener(path, "rt", encoding="utf-8") as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def _file(directory: Path, name: str) -> Path | None:
+    for p in (directory / name, directory / f"{name}.gz"):
+        if p.exists():
+            return p
+    return None
+
+
+def _pct(values: list[float], q: float) -> float:
+    v = sorted(values)
+    k = (len(v) - 1) * q
+    lo, hi = math.floor(k), math.ceil(k)
+    return v[lo] + (v[hi] - v[lo]) * (k - lo)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("dirs", type=Path, nargs="+")
+    parser.add_argument("--baseline", default="reactive")
+    args = parser.parse_args()
+    runs: dict[tuple[str, str, int], dict] = {}
+    bounds: dict[tuple[str, int], int] = {}
+    for d in args.dirs:
+        rp, bp = _file(d, "runs.jsonl"), _file(d, "bounds.jsonl")
+        if rp is None and bp is None:
+            print(f"room.py: {d}: no runs.jsonl or bounds.jsonl", file=sys.stderr)
+            return 2
+        for r in _lines(rp) if rp else []:
+            key = (str(r["case"]), str(r["method"]), int(r["run"]))
+            old = runs.get(key)
+            if old is not None and old["makespan"] != r["makespan"]:
+                print(f"room.py: {key}: makespans differ between directories", file=sys.stderr)
+                return 2
+            runs[key] = r
+        for b in _lines(bp) if bp else []:
+            if b.get("status") == "ok" and b.get("optimal"):
+                bounds[(str(b["case"]), int(b["run"]))] = int(b["bound"])
+    from scipy import stats as st
+
+    print(
+        "| case | method | runs | method mean | baseline − method (paired) | p | "
+        "better / same / worse | runs with bound | room | captured | failures/run | "
+        "s/decision: median of run medians / median, p95, max of run maxima |"
+    )
+    print("|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---|")
+    for case, method in sorted({(c, m) for c, m, _ in runs}):
+        if method == args.baseline:
+            continue
+        idx = sorted(i for c, m, i in runs if (c, m) == (case, method))
+        pairs = [i for i in idx if (case, args.baseline, i) in runs]
+        if not pairs:
+            continue
+        base = [runs[case, args.baseline, i]["makespan"] for i in pairs]
+        mine = [runs[case, method, i]["makespan"] for i in pairs]
+        d = [b - m for b, m in zip(base, mine, strict=True)]
+        se = statistics.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else 0.0
+        p = st.ttest_rel(base, mine).pvalue if len(d) > 1 and se > 0 else float("nan")
+        better, same = sum(x > 0 for x in d), sum(x == 0 for x in d)
+        bounded = [i for i in pairs if (case, i) in bounds]
+        room = sum(runs[case, args.baseline, i]["makespan"] - bounds[case, i] for i in bounded)
+        gain = sum(
+            runs[case, args.baseline, i]["makespan"] - runs[case, method, i]["makespan"]
+            for i in bounded
+        )
+        base_mean = statistics.fmean(runs[case, args.baseline, i]["makespan"] for i in bounded)
+        room_pct = 100 * room / len(bounded) / base_mean if bounded else float("nan")
+        share = 100 * gain / room if room else float("nan")
+        fails = statistics.fmean(runs[case, method, i]["n_failures"] for i in pairs)
+        meds = [runs[case, method, i]["planning_time_median_s"] for i in pairs]
+        maxs = [runs[case, method, i]["planning_time_max_s"] for i in pairs]
+        print(
+            f"| {case} | {method} | {len(pairs)} | {statistics.fmean(mine):.1f} | "
+            f"{statistics.fmean(d):+.1f} ± {se:.1f} | {p:.2g} | {better} / {same} / "
+            f"{len(d) - better - same} | {len(bounded)} | {room_pct:.1f} % | {share:.0f} % | "
+            f"{fails:.2f} | {statistics.median(meds):.2f} / {statistics.median(maxs):.2f}, "
+            f"{_pct(maxs, 0.95):.2f}, {max(maxs):.2f} |"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
