@@ -10,14 +10,18 @@ paper's ``probability``) and reasoned about in hindsight:
 - recovery (eq. 12): re-plan from the contingency state;
 - mitigation (eq. 13): re-plan from the root knowing the failures on its path;
 - prevention (eq. 14): re-plan from the root without the failing (task, agent)
-  pairs that another agent could do.
+  pairs that another agent could do — and, with ``prevention_base: incumbent`` (the
+  default; ``path`` is the paper's), without the risky attempts that the root action
+  on the selected path already avoids, so that insurance builds up failure by failure
+  instead of trading one prevented failure for another.
 
 The trajectories are merged into the tree and costs backed up (eq. 15). The
 exploration stage uses all three mechanisms, the exploitation stage recovery
 only. The root action of lowest expected makespan is returned (``value: tree``, the
-default; with ``unexplored: ignore``, ``reuse_tree: false``, ``min_path_prob: 0`` and
-``ucb_relative: false`` it is Algorithm 2 as written: without estimates every outcome
-weighs 1, so the leaf priority is the path probability whatever ``leaf_priority`` says).
+default; with ``unexplored: ignore``, ``reuse_tree: false``, ``min_path_prob: 0``,
+``ucb_relative: false`` and ``prevention_base: path`` it is Algorithm 2 as written:
+without estimates every outcome weighs 1, so the leaf priority is the path
+probability whatever ``leaf_priority`` says).
 
 With ``value: scenarios`` the root decision is made on a common footing instead: the same
 three mechanisms make candidate root plans — the optimistic plan (eq. 12 from
