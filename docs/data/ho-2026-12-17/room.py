@@ -3,7 +3,10 @@
     python docs/data/ho-2026-12-17/room.py RUNS_DIR [BASELINE_DIR ...] [--method ho]
 
 Every runs.jsonl(.gz) and bounds.jsonl(.gz) of the directories is read; runs are paired
-by (case, run) (common random numbers: same index, same instance and scenario). For each
+by (case, scenario seed) (common random numbers: run i of a config with ``seed: S`` has
+scenario seed S + i and instance i mod ``instances``, so with S = 0 the seed is the run
+index, and a config with ``seed: 15`` continues the runs of one with ``seed: 0`` from
+run 15 on, its instance offsets (15 + k) mod 5 = k mod 5 agreeing). For each
 method other than ``--baseline`` it prints the paired ``baseline − method`` (mean ± s.e.,
 two-sided paired t p-value, better / same / worse), the captured share of the room
 ``Σ(baseline − method) / Σ(baseline − bound)`` over the runs that have a proven bound,
@@ -58,7 +61,7 @@ def main() -> int:
             print(f"room.py: {d}: no runs.jsonl or bounds.jsonl", file=sys.stderr)
             return 2
         for r in _lines(rp) if rp else []:
-            key = (str(r["case"]), str(r["method"]), int(r["run"]))
+            key = (str(r["case"]), str(r["method"]), int(r["seed"]))
             old = runs.get(key)
             if old is not None and old["makespan"] != r["makespan"]:
                 print(f"room.py: {key}: makespans differ between directories", file=sys.stderr)
@@ -66,7 +69,7 @@ def main() -> int:
             runs[key] = r
         for b in _lines(bp) if bp else []:
             if b.get("status") == "ok" and b.get("optimal"):
-                bounds[(str(b["case"]), int(b["run"]))] = int(b["bound"])
+                bounds[(str(b["case"]), int(b["seed"]))] = int(b["bound"])
     from scipy import stats as st
 
     print(
