@@ -1,3 +1,4 @@
+# Code of commit 81aed0b. Recompute the tables: python docs/data/ho-2026-12-17/room.py DIR [committed baseline DIR].
 name: ho-2026-12-17-paper-26
 description: >
   Table II's 26-task case in the paper regime over 150 runs (the 5 Table II instances,

@@ -1,3 +1,4 @@
+# Code of commit 81aed0b. Recompute the tables: python docs/data/ho-2026-12-17/room.py DIR [committed baseline DIR].
 name: ho-2026-12-17-paper-52-anytime-a
 description: >
   Runs 0-14 of that mapping (seed 0, runs 15).

@@ -1,3 +1,4 @@
+# Code of commit 81aed0b. Recompute the tables: python docs/data/ho-2026-12-17/room.py DIR [committed baseline DIR].
 name: ho-2026-12-17-paper-52-reactive-check
 description: >
   Reactive replanning on runs 0-2 of Table II's 52-task case in the paper regime (the
