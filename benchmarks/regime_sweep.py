@@ -19,6 +19,24 @@ settings:
 sizes: [1, 2]                                # assemblies
 ```
 
+For a domain sized by its task count (``failure_testing``: a four-assembly HTN cut
+down to N tasks) say ``size_key: tasks`` and list task counts as sizes. ``scenarios``
+is ``random`` (the default: ``runs`` sampled scenarios over the ``instances``),
+``predefined`` (each instance's predefined evaluation set, one case per instance of
+seed ``seed + i``) or ``both``; the table has a row per kind:
+
+```yaml
+domain: {name: failure_testing, assemblies: 4, seed: 10}   # Table III's instances use seed 3
+size_key: tasks
+sizes: [30, 50]
+instances: 5
+runs: 20                                     # sampled scenarios per size (random / both)
+scenarios: both
+settings:
+  - {label: mild}
+  - {label: rework-40-60, rework_range: [40, 60]}
+```
+
 Every (setting, size, run) appends one JSON line to ``--output`` as it completes
 (an interrupted sweep resumes where it stopped); the table printed at the end
 (and written to ``--table``) has per setting and size: runs, mean reactive,
@@ -52,44 +70,60 @@ SOLVER = {"name": "cpsat", "workers": 1, "time_limit_s": 60, "max_deterministic_
 """The low-level solver of reactive replanning, as in every paper config."""
 
 
-def specs_of(sweep: dict[str, Any], path: Path) -> list[tuple[str, int, RunSpec]]:
-    """Reactive's run specs of every (setting, size) of the sweep."""
+Item = tuple[str, int, str, RunSpec]
+"""(setting label, size, scenario kind, reactive's run spec)."""
+
+KINDS = {"random": ("random",), "predefined": ("predefined",), "both": ("random", "predefined")}
+
+
+def _cases(sweep: dict[str, Any], domain: dict[str, Any], size: int, kind: str) -> list[dict]:
+    instances = int(sweep.get("instances", 5))
+    if kind == "random":
+        return [{"label": str(size), "domain": domain, "instances": instances}]
+    seed = int(domain.get("seed", 0))
+    return [
+        {"label": f"{size}-p{i}", "domain": {**domain, "seed": seed + i}, "scenarios": kind}
+        for i in range(instances)
+    ]
+
+
+def specs_of(sweep: dict[str, Any], path: Path) -> list[Item]:
+    """Reactive's run specs of every (setting, size, scenario kind) of the sweep."""
     out = []
     base = dict(sweep["domain"])
+    size_key = sweep.get("size_key", "assemblies")
+    kinds = KINDS[sweep.get("scenarios", "random")]
     for setting in sweep["settings"]:
         options = {k: v for k, v in setting.items() if k != "label"}
         for size in sweep["sizes"]:
-            config = ExperimentConfig.model_validate(
-                {
-                    "name": f"sweep-{setting['label']}-{size}",
-                    "solver": SOLVER,
-                    "cases": [
-                        {
-                            "label": str(size),
-                            "domain": {**base, **options, "assemblies": size},
-                            "instances": sweep.get("instances", 5),
-                        }
-                    ],
-                    "searches": [{"name": "reactive"}],
-                    "runs": sweep.get("runs", 30),
-                }
-            )
-            exp = resolve_experiment(config, path)
-            out += [(setting["label"], size, s) for s in expand(exp)]
+            for kind in kinds:
+                domain = {**base, **options, size_key: size}
+                config = ExperimentConfig.model_validate(
+                    {
+                        "name": f"sweep-{setting['label']}-{size}",
+                        "solver": SOLVER,
+                        "cases": _cases(sweep, domain, size, kind),
+                        "searches": [{"name": "reactive"}],
+                        "runs": sweep.get("runs", 30),
+                        "scenarios": "random",
+                    }
+                )
+                exp = resolve_experiment(config, path)
+                out += [(setting["label"], size, kind, s) for s in expand(exp)]
     return out
 
 
-def measure(item: tuple[str, int, RunSpec], time_limit_s: float, work: float) -> dict[str, Any]:
+def measure(item: Item, time_limit_s: float, work: float) -> dict[str, Any]:
     """Reactive's makespan and the clairvoyant bound of one scenario (as room accounting
     in experiments solves it: CP-SAT, one worker, ``work`` deterministic seconds per case)."""
-    label, size, spec = item
+    label, size, kind, spec = item
     run = execute(spec)
     bound = solve_bound(
         BoundSpec(spec.case, spec.run, spec.scenario, spec.domain, spec.problem, time_limit_s, work)
     )
     if bound["status"] != "ok":
         raise HindschedError(f"{label} a{size} run {spec.run}: bound past {time_limit_s:g} s")
-    return {
+    record = {
         "setting": label,
         "assemblies": size,
         "run": spec.run,
@@ -103,10 +137,27 @@ def measure(item: tuple[str, int, RunSpec], time_limit_s: float, work: float) ->
         "failure_free": bound["failure_free"],
         "bound_time_s": bound["time_s"],
     }
+    if kind != "random" or spec.case != str(size):
+        record.update(case=spec.case, scenarios=kind)
+    tasks = json.loads(spec.domain[1]).get("tasks") if spec.domain is not None else None
+    if tasks is not None:
+        record["tasks"] = tasks
+    return record
 
 
-def _key(label: str, size: int, run: int) -> str:
-    return f"{label}|{size}|{run}"
+def _key(label: str, size: int, run: int, case: str | None = None, kind: str = "random") -> str:
+    # records of random scenarios keep the old key (their case label is the size)
+    if case is None or (kind == "random" and case == str(size)):
+        return f"{label}|{size}|{run}"
+    return f"{label}|{size}|{case}|{run}"
+
+
+def _record_key(r: dict[str, Any]) -> str:
+    return _key(r["setting"], r["assemblies"], r["run"], r.get("case"), r.get("scenarios", "random"))
+
+
+def _item_key(item: Item) -> str:
+    return _key(item[0], item[1], item[3].run, item[3].case, item[2])
 
 
 def table(records: list[dict[str, Any]]) -> str:
@@ -115,18 +166,20 @@ def table(records: list[dict[str, Any]]) -> str:
         "| setting | tasks | runs | reactive | bound | room | ± s.e. | failures/run | optimal |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    groups: dict[tuple[str, int], list[dict[str, Any]]] = {}
+    groups: dict[tuple[str, int, str], list[dict[str, Any]]] = {}
     for r in records:
-        groups.setdefault((r["setting"], r["assemblies"]), []).append(r)
-    for (label, size), rs in groups.items():
+        groups.setdefault((r["setting"], r["assemblies"], r.get("scenarios", "random")), []).append(r)
+    for (label, size, kind), rs in groups.items():
         react = statistics.fmean(r["reactive"] for r in rs)
         bound = statistics.fmean(r["bound"] for r in rs)
         gaps = [r["reactive"] - r["bound"] for r in rs]
         se = statistics.stdev(gaps) / math.sqrt(len(gaps)) if len(gaps) > 1 else 0.0
         fails = [r["failures"] for r in rs if r["failures"] is not None]
         per_run = f"{statistics.fmean(fails):.2f}" if fails else "-"
+        tasks = rs[0].get("tasks") or 26 * size
+        name = label if kind == "random" else f"{label} ({kind})"
         lines.append(
-            f"| {label} | {26 * size} | {len(rs)} | {react:.1f} | {bound:.1f} "
+            f"| {name} | {tasks} | {len(rs)} | {react:.1f} | {bound:.1f} "
             f"| {(react - bound) / react:.1%} | {se / react:.1%} | {per_run} "
             f"| {sum(r['optimal'] for r in rs)}/{len(rs)} |"
         )
@@ -154,9 +207,9 @@ def main() -> None:
         sys.exit(2)
     if args.only:
         items = [i for i in items if i[0] in args.only]
-    wanted = {_key(label, size, s.run) for label, size, s in items}
-    have = {_key(r["setting"], r["assemblies"], r["run"]) for r in done}
-    todo = [i for i in items if _key(i[0], i[1], i[2].run) not in have]
+    wanted = {_item_key(i) for i in items}
+    have = {_record_key(r) for r in done}
+    todo = [i for i in items if _item_key(i) not in have]
     args.output.parent.mkdir(parents=True, exist_ok=True)
     pool = multiprocessing.Pool(args.workers, initializer=_ignore_sigint)
     solve = functools.partial(
@@ -187,8 +240,16 @@ def main() -> None:
     finally:
         pool.join()
     order = {label: i for i, label in enumerate(s["label"] for s in sweep["settings"])}
-    kept = [r for r in done if _key(r["setting"], r["assemblies"], r["run"]) in wanted]
-    kept.sort(key=lambda r: (order[r["setting"]], r["assemblies"], r["run"]))
+    kept = [r for r in done if _record_key(r) in wanted]
+    kept.sort(
+        key=lambda r: (
+            order[r["setting"]],
+            r["assemblies"],
+            r.get("scenarios", "random"),
+            r.get("case", ""),
+            r["run"],
+        )
+    )
     text = table(kept)
     print(text)
     if args.table:

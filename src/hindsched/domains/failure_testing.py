@@ -40,7 +40,7 @@ import itertools
 import math
 from collections.abc import Iterable, Mapping
 from functools import lru_cache
-from typing import Annotated, Any, ClassVar
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 from pydantic_core import PydanticCustomError
@@ -61,17 +61,31 @@ from hindsched.domains.assembly import (
     stage_rng,
 )
 
-__all__ = ["FailureTestingDomain", "FailureTestingOptions"]
+__all__ = ["REGIMES", "FailureTestingDomain", "FailureTestingOptions"]
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 REWORK, REASSEMBLY = "rework", "reassembly"
 TESTER, REWORKER = "Tester", "Rework"
+PAPER_REWORK = (40, 60)
 _CACHE_SIZE = 4096
+
+
+REGIMES: dict[str, dict[str, Any]] = {
+    "mild": {},
+    "paper": {"rework_range": PAPER_REWORK},
+}
+"""Option presets (issue 10.3): ``mild`` is the defaults; ``paper`` is calibrated on the room
+reactive replanning leaves above the clairvoyant bound (see the module docstring)."""
 
 
 class FailureTestingOptions(TemplateOptions):
     """Options of the failure-testing domain."""
 
+    regime: Literal["paper", "mild"] = Field(
+        default="mild",
+        description="option preset: mild (the defaults) or paper (calibrated to the room the "
+        "paper's margins need); explicit options override it",
+    )
     robots: int = Field(default=3, ge=1, description="robots R1..Rn")
     humans: int = Field(default=1, ge=1, description="humans H1..Hn, each able to do every task")
     robot_fraction: float = Field(
@@ -88,6 +102,14 @@ class FailureTestingOptions(TemplateOptions):
     max_joint_failures: int = Field(
         default=3, ge=1, description="a test's outcome list holds up to this many failed tasks"
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _preset(cls, data: Any) -> Any:
+        # the preset fills only the keys the user did not give
+        if isinstance(data, Mapping) and data.get("regime") in REGIMES:
+            return {**REGIMES[str(data["regime"])], **data}
+        return data
 
     @model_validator(mode="after")
     def _ranges(self) -> FailureTestingOptions:
@@ -182,16 +204,16 @@ class FailureTestingDomain(Domain):
     def planned_outcome(
         self, state: State, task: str, agent: str, failing: frozenset[Attempt] = frozenset()
     ) -> Outcome:
-        """A test fails with the covered attempts in ``failing``; without any, the most likely
-        outcome (the tasks whose failure is more likely than not)."""
+        """A test fails with the covered attempts in ``failing``; without any, it passes. The
+        determinized problem holds a rework only where ``failing`` anticipated it, so a test
+        planned to fail on its own (covered tasks failing with p > 0.5, outside the paper's
+        range) would leave its rework unscheduled and the plan stuck."""
         t = state.problem.task(task)
         d = t.durations[agent]
         if t.kind != TEST:
             return Outcome(SUCCESS, 1.0, d)
         risks = _risks(state, t)
         failed = tuple(c for c, _, a in risks if (c, a) in failing)
-        if not failed:
-            failed = tuple(c for c, p, _ in risks if p > 0.5)
         return _outcome_for(d, risks, failed, self.options.max_joint_failures)
 
     def culprits(
