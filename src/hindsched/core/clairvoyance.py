@@ -9,7 +9,9 @@ Enumerating every case — a redo created by a failure brings its own candidates
 solving each determinization gives the clairvoyant optimum of the scenario from the
 state. Tasks already under way are not a choice: the scenario decides their outcome,
 conditioned on what the state shows (an attempt still running past the time its
-failure would have ended it has not failed).
+failure would have ended it has not failed). Nor are finished attempts whose failure is
+latent (``failure_testing``: done, their covering test still ahead): a scenario that
+fails one puts it in every case, its rework anticipated.
 
 Scenarios for a state are sampled by :func:`sample_scenarios`: fresh draws for every
 future attempt, and draws for the running tasks that agree with the state (rejection
@@ -116,12 +118,32 @@ def sample_scenarios(
 
 
 def forced_failures(state: State, domain: Domain, scenario: Scenario) -> frozenset[Attempt]:
-    """The running attempts that ``scenario`` fails: not a choice any more."""
-    return frozenset(
+    """The attempts that ``scenario`` fails and that are not a choice any more: the running
+    ones, and the started ones whose failure is latent — not shown yet, so anticipating it
+    still adds work (a task done before its covering test in ``failure_testing``)."""
+    running = {
         (task, agent)
         for task, agent, start in state.running
         if not realized_outcome(state, domain, task, agent, start, scenario).nominal
-    )
+    }
+    return frozenset(running | _latent_failures(state, domain, scenario))
+
+
+def _latent_failures(state: State, domain: Domain, scenario: Scenario) -> set[Attempt]:
+    """Started attempts the scenario fails although they end nominally (the failure shows
+    later), whose consequences are still ahead (anticipating them changes the problem)."""
+    out = set()
+    for task, ts in zip(state.problem.tasks, state.tasks, strict=True):
+        agent = ts.agent
+        if ts.phase is Phase.PENDING or agent is None or not task.failure_prob(agent):
+            continue
+        if not domain.fails_in(state, task.id, agent, scenario):
+            continue
+        if not domain.realize(state, task.id, agent, scenario).nominal:
+            continue  # an immediate failure: the running set or the state has it
+        if domain.anticipate(state, {(task.id, agent)}) != state.problem:
+            out.add((task.id, agent))
+    return out
 
 
 def scenario_step(state: State, domain: Domain, action: Action, scenario: Scenario) -> State:
