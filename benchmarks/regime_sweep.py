@@ -168,7 +168,8 @@ def table(records: list[dict[str, Any]]) -> str:
     ]
     groups: dict[tuple[str, int, str], list[dict[str, Any]]] = {}
     for r in records:
-        groups.setdefault((r["setting"], r["assemblies"], r.get("scenarios", "random")), []).append(r)
+        key = (r["setting"], r["assemblies"], r.get("scenarios", "random"))
+        groups.setdefault(key, []).append(r)
     for (label, size, kind), rs in groups.items():
         react = statistics.fmean(r["reactive"] for r in rs)
         bound = statistics.fmean(r["bound"] for r in rs)

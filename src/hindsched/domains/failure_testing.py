@@ -32,6 +32,29 @@ Choices where the paper is vague (each an option):
   boundedly; executing against a scenario (``realize``) is exact whatever the
   number of failures;
 - probabilities are rounded to 4 decimals so problem files round-trip.
+
+Regimes (``regime``, issue 10.3), as in the ``incapacitated`` domain. ``mild`` is the
+defaults above exactly. ``paper`` is calibrated on one observable that no policy
+controls — the room reactive replanning leaves above the clairvoyant bound of latent
+failures, ``(reactive - bound) / reactive``, which must reach what the paper's margins
+over its reactive baseline (R-MILP) need: 7.9 % at 30 tasks, 14.5 % at 50 — and on
+nothing else (never on how a search does): ``benchmarks/regime_sweep.py`` on instances
+of seeds 10-14 (Table III's is seed 3), sampled scenarios at 30 and 50 tasks and the
+predefined evaluation set at 30 (``docs/data/regime-sweep-ft/``). It changes one option:
+``rework_range: [60, 90]``. The paper bounds only the atomic tasks' durations ("For the
+atomic tasks, we randomly generate task durations ranging from 10 to 25 time units",
+Sec. VII-A); a rework is a contingency task in which "the assembly is disassembled, and
+the issue is resolved" — the whole assembly, not one part — and "Without proactively
+managing the contingency, the rework tasks become a major bottleneck in Figure 8"
+(Sec. VII-D). A rework as long as one atomic task (the ``mild`` default, 10-25) is no
+bottleneck: the room is 10 % at 50 tasks on the calibration instances, below the
+paper's 14.5 %; reworks of 40-60 reach 14.6 % there (at the target, no margin), 60-90
+reach 18.3 % (30.0 % on the predefined scenarios at 30 tasks, 16.1 % on sampled ones).
+Everything the paper states stays as printed: the Tester, the Rework agent, three
+robots and a human, tasks of 1-2 agent types, 25 % of tasks failable, success
+0.80-0.90 for a robot and 0.95 for the human, the functionality and final tests.
+Explicit options override the preset (``{regime: paper, rework_range: [10, 25]}`` is
+mild's reworks); on the same seed the two regimes differ in the rework durations only.
 """
 
 from __future__ import annotations
@@ -66,7 +89,7 @@ __all__ = ["REGIMES", "FailureTestingDomain", "FailureTestingOptions"]
 Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 REWORK, REASSEMBLY = "rework", "reassembly"
 TESTER, REWORKER = "Tester", "Rework"
-PAPER_REWORK = (40, 60)
+PAPER_REWORK = (60, 90)
 _CACHE_SIZE = 4096
 
 

@@ -1,10 +1,10 @@
-# failure_testing, sampled scenarios: reactive replanning and the clairvoyant bound only
+# failure_testing, 50 tasks, sampled scenarios: reactive replanning and the clairvoyant bound only
 # (benchmarks/regime_sweep.py); seeds 10-14, not Table III's seed 3.
 domain: {name: failure_testing, assemblies: 4, seed: 10}
 size_key: tasks
-sizes: [30, 50]
+sizes: [50]
 instances: 5
-runs: 20
+runs: 5                                      # one scenario per instance (compute)
 scenarios: random
 time_limit_s: 600
 deterministic_time: 20
