@@ -4,7 +4,7 @@ description: >
   failures are latent until the assembly's next test, then rework, reassembly and
   a re-test), 30, 50 and 100 tasks cut from a four-assembly HTN, on the paper's
   predefined scenarios: 10 with 1 to 8 failing tasks and one with none, in the
-  paper regime (`regime: paper`: reworks of 40-60; table3-mild.yaml runs the
+  paper regime (`regime: paper`: reworks of 60-90; table3-mild.yaml runs the
   domain's defaults). `reactive` replans with exact CP-SAT, `r-milp` is the
   paper's R-MILP (the highs MILP, 10 s per call); `ho-paper` is Algorithm 2 as
   written. The paper prints HO's improvement over R-MILP as 7.9 % (30),
