@@ -50,6 +50,10 @@ managing the contingency, the rework tasks become a major bottleneck in Figure 8
 bottleneck: the room is 10 % at 50 tasks on the calibration instances, below the
 paper's 14.5 %; reworks of 40-60 reach 14.6 % there (at the target, no margin), 60-90
 reach 18.3 % (30.0 % on the predefined scenarios at 30 tasks, 16.1 % on sampled ones).
+The 50-task figure rests on five sampled scenarios only, and the other levers (where the
+failable tasks sit, test durations, agents per task) were not swept. On Table III's own
+instance (seed 3, its predefined scenarios) the paper regime's room is 25.4 % at 30 tasks
+but 13.3 % at 50, short of the 14.5 % (``docs/data/table3-2026-12-17/``).
 Everything the paper states stays as printed: the Tester, the Rework agent, three
 robots and a human, tasks of 1-2 agent types, 25 % of tasks failable, success
 0.80-0.90 for a robot and 0.95 for the human, the functionality and final tests.
