@@ -32,6 +32,33 @@ Choices where the paper is vague (each an option):
   boundedly; executing against a scenario (``realize``) is exact whatever the
   number of failures;
 - probabilities are rounded to 4 decimals so problem files round-trip.
+
+Regimes (``regime``, issue 10.3), as in the ``incapacitated`` domain. ``mild`` is the
+defaults above exactly. ``paper`` is calibrated on one observable that no policy
+controls — the room reactive replanning leaves above the clairvoyant bound of latent
+failures, ``(reactive - bound) / reactive``, which must reach what the paper's margins
+over its reactive baseline (R-MILP) need: 7.9 % at 30 tasks, 14.5 % at 50 — and on
+nothing else (never on how a search does): ``benchmarks/regime_sweep.py`` on instances
+of seeds 10-14 (Table III's is seed 3), sampled scenarios at 30 and 50 tasks and the
+predefined evaluation set at 30 (``docs/data/regime-sweep-ft/``). It changes one option:
+``rework_range: [60, 90]``. The paper bounds only the atomic tasks' durations ("For the
+atomic tasks, we randomly generate task durations ranging from 10 to 25 time units",
+Sec. VII-A); a rework is a contingency task in which "the assembly is disassembled, and
+the issue is resolved" — the whole assembly, not one part — and "Without proactively
+managing the contingency, the rework tasks become a major bottleneck in Figure 8"
+(Sec. VII-D). A rework as long as one atomic task (the ``mild`` default, 10-25) is no
+bottleneck: the room is 10 % at 50 tasks on the calibration instances, below the
+paper's 14.5 %; reworks of 40-60 reach 14.6 % there (at the target, no margin), 60-90
+reach 18.3 % (30.0 % on the predefined scenarios at 30 tasks, 16.1 % on sampled ones).
+The 50-task figure rests on five sampled scenarios only, and the other levers (where the
+failable tasks sit, test durations, agents per task) were not swept. On Table III's own
+instance (seed 3, its predefined scenarios) the paper regime's room is 25.4 % at 30 tasks
+but 13.3 % at 50, short of the 14.5 % (``docs/data/table3-2026-12-17/``).
+Everything the paper states stays as printed: the Tester, the Rework agent, three
+robots and a human, tasks of 1-2 agent types, 25 % of tasks failable, success
+0.80-0.90 for a robot and 0.95 for the human, the functionality and final tests.
+Explicit options override the preset (``{regime: paper, rework_range: [10, 25]}`` is
+mild's reworks); on the same seed the two regimes differ in the rework durations only.
 """
 
 from __future__ import annotations
@@ -40,7 +67,7 @@ import itertools
 import math
 from collections.abc import Iterable, Mapping
 from functools import lru_cache
-from typing import Annotated, Any, ClassVar
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 from pydantic_core import PydanticCustomError
@@ -61,17 +88,31 @@ from hindsched.domains.assembly import (
     stage_rng,
 )
 
-__all__ = ["FailureTestingDomain", "FailureTestingOptions"]
+__all__ = ["REGIMES", "FailureTestingDomain", "FailureTestingOptions"]
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 REWORK, REASSEMBLY = "rework", "reassembly"
 TESTER, REWORKER = "Tester", "Rework"
+PAPER_REWORK = (60, 90)
 _CACHE_SIZE = 4096
+
+
+REGIMES: dict[str, dict[str, Any]] = {
+    "mild": {},
+    "paper": {"rework_range": PAPER_REWORK},
+}
+"""Option presets (issue 10.3): ``mild`` is the defaults; ``paper`` is calibrated on the room
+reactive replanning leaves above the clairvoyant bound (see the module docstring)."""
 
 
 class FailureTestingOptions(TemplateOptions):
     """Options of the failure-testing domain."""
 
+    regime: Literal["paper", "mild"] = Field(
+        default="mild",
+        description="option preset: mild (the defaults) or paper (calibrated to the room the "
+        "paper's margins need); explicit options override it",
+    )
     robots: int = Field(default=3, ge=1, description="robots R1..Rn")
     humans: int = Field(default=1, ge=1, description="humans H1..Hn, each able to do every task")
     robot_fraction: float = Field(
@@ -88,6 +129,14 @@ class FailureTestingOptions(TemplateOptions):
     max_joint_failures: int = Field(
         default=3, ge=1, description="a test's outcome list holds up to this many failed tasks"
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _preset(cls, data: Any) -> Any:
+        # the preset fills only the keys the user did not give
+        if isinstance(data, Mapping) and data.get("regime") in REGIMES:
+            return {**REGIMES[str(data["regime"])], **data}
+        return data
 
     @model_validator(mode="after")
     def _ranges(self) -> FailureTestingOptions:
@@ -182,16 +231,16 @@ class FailureTestingDomain(Domain):
     def planned_outcome(
         self, state: State, task: str, agent: str, failing: frozenset[Attempt] = frozenset()
     ) -> Outcome:
-        """A test fails with the covered attempts in ``failing``; without any, the most likely
-        outcome (the tasks whose failure is more likely than not)."""
+        """A test fails with the covered attempts in ``failing``; without any, it passes. The
+        determinized problem holds a rework only where ``failing`` anticipated it, so a test
+        planned to fail on its own (covered tasks failing with p > 0.5, outside the paper's
+        range) would leave its rework unscheduled and the plan stuck."""
         t = state.problem.task(task)
         d = t.durations[agent]
         if t.kind != TEST:
             return Outcome(SUCCESS, 1.0, d)
         risks = _risks(state, t)
         failed = tuple(c for c, _, a in risks if (c, a) in failing)
-        if not failed:
-            failed = tuple(c for c, p, _ in risks if p > 0.5)
         return _outcome_for(d, risks, failed, self.options.max_joint_failures)
 
     def culprits(
