@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import json
+import signal
 import statistics
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -115,3 +117,122 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, args, messag
     assert proc.returncode == 2, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and message in proc.stderr
     assert not out.exists()
+
+
+# -- resuming an interrupted assessment ------------------------------------------------
+
+
+def _interrupt_after(monkeypatch, k):
+    """Let the executor finish k jobs, then stop as Ctrl-C would."""
+    import hindsched.experiments.assess as module
+
+    real = module.executors.run
+
+    def run_k(jobs, *args):
+        for n, row in enumerate(real(jobs, *args)):
+            if n == k:
+                raise KeyboardInterrupt
+            yield row
+
+    monkeypatch.setattr(module.executors, "run", run_k)
+
+
+def _count_jobs(monkeypatch):
+    import hindsched.experiments.assess as module
+
+    real, seen = module.executors.run, []
+
+    def counting(jobs, *args):
+        seen.append(len(jobs))
+        yield from real(jobs, *args)
+
+    monkeypatch.setattr(module.executors, "run", counting)
+    return seen
+
+
+@pytest.mark.parametrize("k", [0, 3, 8])
+def test_an_interrupted_assessment_continues_where_it_stopped(cell_report, tmp_path, k):
+    r, _ = cell_report
+    work = tmp_path / "cell.work.jsonl"
+    with pytest.MonkeyPatch.context() as mp:
+        _interrupt_after(mp, k)
+        with pytest.raises(KeyboardInterrupt):
+            assess(CELL, scenarios=6, seed=4, workers=1, quiet=True, work=work)
+    lines = work.read_text().splitlines()
+    assert len(lines) == 1 + k  # the header and the k finished jobs
+    with pytest.MonkeyPatch.context() as mp:
+        seen = _count_jobs(mp)
+        again = assess(CELL, scenarios=6, seed=4, workers=1, quiet=True, work=work)
+    assert seen == [12 - k]  # only what was missing was computed
+    assert again.report == r
+    with pytest.MonkeyPatch.context() as mp:  # a finished work file: nothing left to do
+        seen = _count_jobs(mp)
+        assert assess(CELL, scenarios=6, seed=4, quiet=True, work=work).report == r
+    assert seen == [0]
+
+
+def test_a_half_written_last_line_is_cut_and_its_job_redone(cell_report, tmp_path):
+    r, _ = cell_report
+    work = tmp_path / "w.jsonl"
+    with pytest.MonkeyPatch.context() as mp:
+        _interrupt_after(mp, 5)
+        with pytest.raises(KeyboardInterrupt):
+            assess(CELL, scenarios=6, seed=4, workers=1, quiet=True, work=work)
+    text = work.read_text()
+    last = text.splitlines()[-1]
+    work.write_text(text[: -len(last) // 2 - 1])  # a kill in the middle of the fifth write
+    with pytest.MonkeyPatch.context() as mp:
+        seen = _count_jobs(mp)
+        assert assess(CELL, scenarios=6, seed=4, workers=1, quiet=True, work=work).report == r
+    assert seen == [12 - 4]
+
+
+def test_kill_9_then_the_same_command_gives_the_uninterrupted_report(tmp_path):
+    out = tmp_path / "cell.json"
+    work = tmp_path / "cell.json.work.jsonl"
+    args = [sys.executable, "-m", "hindsched", "assess", str(CELL), "--scenarios", "30"]
+    args += ["--seed", "4", "--workers", "1", "--output", str(out)]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if work.exists() and len(work.read_text().splitlines()) >= 4:
+            break
+        time.sleep(0.01)
+    if proc.poll() is not None:
+        pytest.fail("the assessment ended before it could be killed")
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not out.exists() and work.exists()
+    kept = len(work.read_text().splitlines()) - 1
+    assert 3 <= kept < 60
+    again = subprocess.run(args, capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr
+    assert f"resuming from {work}: {kept} of 60" in again.stderr
+    assert not work.exists()  # the report holds it all now
+    reference = assess(CELL, scenarios=30, seed=4, workers=1, quiet=True).report
+    assert json.loads(out.read_text()) == reference
+
+
+@pytest.mark.parametrize(
+    "change", [["--seed", "5"], ["--scenarios", "7"], ["--time-limit", "100"], ["OTHER"]]
+)
+def test_the_work_of_another_assessment_is_refused_not_mixed(tmp_path, change):
+    other = tmp_path / "other.yaml"
+    other.write_text(CELL.read_text().replace("name:", "name: other #", 1))
+    out = tmp_path / "cell.json"
+    work = tmp_path / "cell.json.work.jsonl"
+    with pytest.MonkeyPatch.context() as mp:
+        _interrupt_after(mp, 2)
+        with pytest.raises(KeyboardInterrupt):
+            assess(CELL, scenarios=6, seed=4, workers=1, quiet=True, work=work)
+    before = work.read_text()
+    args = [CELL, "--scenarios", "6", "--seed", "4", "--workers", "1", "--output", out]
+    if change == ["OTHER"]:
+        args[0] = other
+    else:
+        args += change
+    proc = run(*args)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "another assessment" in lines[0] and str(work) in lines[0]
+    assert not out.exists() and work.read_text() == before

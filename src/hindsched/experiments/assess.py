@@ -13,17 +13,29 @@ prevention would pay.
 Runs and bounds go through the experiment executors (worker processes) and are
 pure functions of their specs (CP-SAT on one worker with a deterministic work
 limit), so the same input, N and seed give the same report.
+
+**Resuming.** With a ``work`` file (the CLI's default: ``OUTPUT.work.jsonl`` beside
+``--output``), every finished run and bound is appended to it and flushed; rerunning
+the same assessment reads it back and computes only what is missing, so an
+interrupted assessment loses only the jobs in flight and its report equals an
+uninterrupted one's. The file's first line names the assessment (its experiment
+hash — input, problem file contents, solver, N, seed — and the time limit); a work
+file of another assessment is refused, never mixed. The CLI deletes it once the
+report is written.
 """
 
 from __future__ import annotations
 
+import json
 import math
+import os
 import statistics
+import sys
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from hindsched.core.config import PluginSpec, SearchSpec, read_yaml
 from hindsched.core.errors import ConfigError, HindschedError, InputError
@@ -32,8 +44,16 @@ from hindsched.experiments.config import CaseConfig, ExperimentConfig, resolve_e
 from hindsched.experiments.progress import Progress
 from hindsched.experiments.room import OK, bound_specs, perform
 from hindsched.experiments.specs import expand
+from hindsched.experiments.store import repaired_runs
 
-__all__ = ["DEFAULT_SOLVER", "Assessment", "assess", "assessment_config"]
+__all__ = [
+    "DEFAULT_SOLVER",
+    "Assessment",
+    "WorkFile",
+    "assess",
+    "assessment_config",
+    "work_path",
+]
 
 DEFAULT_SOLVER = {"name": "cpsat", "workers": 1, "time_limit_s": 30, "max_deterministic_time": 1.0}
 """Reactive's solver when the input names none: reproducible (one worker, a work limit)."""
@@ -116,8 +136,10 @@ def assess(
     domain: str | None = None,
     workers: int = 2,
     quiet: bool = False,
+    work: str | Path | None = None,
 ) -> Assessment:
-    """The assessment of a cell (see the module docstring)."""
+    """The assessment of a cell (see the module docstring); ``work``: the file that keeps
+    finished runs and bounds, so that rerunning an interrupted assessment continues it."""
     path = Path(path)
     config = assessment_config(path, scenarios, seed, time_limit_s, domain)
     try:
@@ -126,26 +148,104 @@ def assess(
         raise ConfigError(_first_line(err)) from None
     runs = expand(exp)
     bounds = bound_specs(exp, runs)
-    jobs: list[Any] = [*runs, *bounds]
-    progress = Progress(len(jobs), quiet=quiet)
+    header = {"assess": exp.hash, "scenarios": scenarios, "seed": seed}
+    header["time_limit_s"] = time_limit_s
+    store = None if work is None else WorkFile(Path(work), header)
+    try:
+        kept = [] if store is None else list(store.rows)
+        have_runs = {r["run"] for r in kept if r.get("kind") != "bound"}
+        have_bounds = {r["identity"] for r in kept if r.get("kind") == "bound"}
+        jobs: list[Any] = [s for s in runs if s.run not in have_runs]
+        jobs += [b for b in bounds if b.identity not in have_bounds]
+        total = len(runs) + len(bounds)
+        if kept and not quiet:
+            print(
+                f"resuming from {work}: {total - len(jobs)} of {total} runs and bounds kept",
+                file=sys.stderr,
+            )
+        progress = Progress(total, total - len(jobs), quiet=quiet)
+        kind = "local" if workers <= 1 else "process"
+        for row in executors.run(jobs, kind, workers, None, perform):
+            if store is not None:
+                store.append(row)
+            kept.append(row)
+            progress.update(row, _line(row))
+    finally:
+        if store is not None:
+            store.close()
+    return _assessment(path, scenarios, time_limit_s, kept)
+
+
+def _line(row: dict[str, Any]) -> str:
+    if row.get("kind") == "bound":
+        return f"scenario {row['run']}: bound {row['bound'] or 'over the time limit'}"
+    return f"scenario {row['run']}: reactive {row['makespan']}"
+
+
+def _assessment(
+    path: Path, scenarios: int, time_limit_s: float, rows: list[dict[str, Any]]
+) -> Assessment:
     reactive: dict[int, float] = {}
     solved: dict[int, dict[str, Any]] = {}
     late = 0
-    kind = "local" if workers <= 1 else "process"
-    for row in executors.run(jobs, kind, workers, None, perform):
-        if row.get("kind") == "bound":
-            if row["status"] == OK:
-                solved[row["run"]] = row
-            else:
-                late += 1
-            what = f"scenario {row['run']}: bound {row['bound'] or 'over the time limit'}"
-        else:
+    for row in sorted(rows, key=lambda r: (r.get("kind") == "bound", r["run"])):
+        if row.get("kind") != "bound":
             reactive[row["run"]] = float(row["makespan"])
-            what = f"scenario {row['run']}: reactive {row['makespan']}"
-        progress.update(row, what)
+        elif row["status"] == OK:
+            solved[row["run"]] = row
+        else:
+            late += 1
     if not solved:
         raise HindschedError(f"{path}: every bound exceeded the time limit of {time_limit_s:g} s")
     return Assessment(_report(scenarios, reactive, solved), late)
+
+
+def work_path(output: str | Path) -> Path:
+    """Where the CLI keeps an assessment's work: beside its ``--output``."""
+    output = Path(output)
+    return output.with_name(output.name + ".work.jsonl")
+
+
+class WorkFile:
+    """The finished runs and bounds of one assessment, one JSON line each after a header
+    line naming the assessment; appended and flushed, so a kill loses only the jobs in
+    flight (a half-written last line is cut on reading)."""
+
+    def __init__(self, path: Path, header: dict[str, Any]) -> None:
+        self.path = path
+        self.rows: list[dict[str, Any]] = []
+        if path.exists():
+            try:
+                stored = repaired_runs(path)
+            except OSError as err:
+                raise InputError(f"{path}: cannot read: {err.strerror or err}") from None
+            if stored and stored[0] != header:
+                raise InputError(
+                    f"{path}: holds the work of another assessment (another input, seed, "
+                    f"scenario count or time limit): rerun that command to finish it, or delete it"
+                )
+            self.rows = stored[1:]
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            self._fh: IO[str] = path.open("a", encoding="utf-8")
+        except OSError as err:
+            raise InputError(f"{path}: cannot write: {err.strerror or err}") from None
+        if not path.stat().st_size:
+            self._write(header)
+
+    def append(self, row: dict[str, Any]) -> None:
+        """Keep one finished run or bound, durably."""
+        self._write(row)
+        self.rows.append(row)
+
+    def _write(self, row: dict[str, Any]) -> None:
+        self._fh.write(json.dumps(row, separators=(",", ":")) + "\n")
+        self._fh.flush()
+        os.fsync(self._fh.fileno())
+
+    def close(self) -> None:
+        """Close the file."""
+        self._fh.close()
 
 
 def _mean_se(values: list[float]) -> dict[str, float]:
@@ -173,7 +273,7 @@ def _report(
     ]
     return {
         "scenarios": n,
-        "reactive": _mean_se(list(reactive.values())),
+        "reactive": _mean_se([reactive[r] for r in sorted(reactive)]),
         "bound": _mean_se([float(solved[r]["bound"]) for r in runs]),
         "failure_free": solved[runs[0]]["failure_free"],
         "room": round(room, 4),
