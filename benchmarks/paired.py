@@ -2,9 +2,17 @@
 
 Runs of the same case and index share their scenario, so the per-run difference
 ``makespan(method) - makespan(proposed)`` removes the scenario's own spread; this
-prints its mean, standard error and the wins/ties/losses of the proposed method.
+prints its mean, standard error, the paired t-test's two-sided p and the
+wins/ties/losses of the proposed method.
+
+Several directories (or runs files) pair across experiments run on the same
+cases, runs and scenario seed — e.g. one directory per method, each with
+``reactive`` rerun beside it. A (case, method, run) stored in two of them must
+have the same makespan; if not, they are not the same runs and nothing is printed.
 
     python benchmarks/paired.py out/table2 [--proposed ho]
+    python benchmarks/paired.py docs/data/table2-paper-integrated/all-30 \\
+        docs/data/baselines-paper/* --proposed ho-tree
 """
 
 from __future__ import annotations
@@ -13,6 +21,8 @@ import argparse
 import statistics
 import sys
 from pathlib import Path
+
+from scipy import stats
 
 from hindsched.core.errors import InputError
 from hindsched.experiments.store import read_runs
@@ -25,15 +35,29 @@ def main() -> None:
     )
     parser.add_argument("--proposed", default="ho")
     args = parser.parse_args()
+    by: dict[tuple[str, str, int], float] = {}
+    order: list[tuple[str, str]] = []
     try:
-        rows = [r for d in args.results for r in read_runs(d)]
+        for d in args.results:
+            for r in read_runs(d):
+                key = (r["case"], r["method"], r["run"])
+                if key in by and by[key] != r["makespan"]:
+                    raise InputError(
+                        f"{d}: case {key[0]} {key[1]} run {key[2]}: makespan {r['makespan']} "
+                        f"here, {by[key]} in an earlier directory: not the same runs"
+                    )
+                by[key] = r["makespan"]
+                if key[:2] not in order:
+                    order.append(key[:2])
     except InputError as err:
         print(f"paired.py: {err}", file=sys.stderr)
         sys.exit(2)
-    by = {(r["case"], r["method"], r["run"]): r["makespan"] for r in rows}
-    print("| case | method | pairs | method − proposed | ± se | proposed better / same / worse |")
-    print("|---|---|---:|---:|---:|---|")
-    for case, method in dict.fromkeys((r["case"], r["method"]) for r in rows):
+    print(
+        "| case | method | pairs | method − proposed | ± se | p | "
+        "proposed better / same / worse |"
+    )
+    print("|---|---|---:|---:|---:|---:|---|")
+    for case, method in order:
         if method == args.proposed:
             continue
         runs = sorted(
@@ -43,9 +67,12 @@ def main() -> None:
         if not d:
             continue
         se = statistics.stdev(d) / len(d) ** 0.5 if len(d) > 1 else 0.0
+        p = "–"
+        if len(d) > 1 and any(d):
+            p = f"{stats.ttest_1samp(d, 0.0).pvalue:.3f}"
         won, same = sum(x > 0 for x in d), sum(x == 0 for x in d)
         print(
-            f"| {case} | {method} | {len(d)} | {statistics.fmean(d):+.1f} | {se:.1f} "
+            f"| {case} | {method} | {len(d)} | {statistics.fmean(d):+.1f} | {se:.1f} | {p} "
             f"| {won} / {same} / {len(d) - won - same} |"
         )
 
