@@ -116,7 +116,7 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, args, messag
     proc = run(*args, "--output", out)
     assert proc.returncode == 2, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and message in proc.stderr
-    assert not out.exists()
+    assert not out.exists() and not list(tmp_path.glob("*.work.jsonl"))  # no work file either
 
 
 # -- resuming an interrupted assessment ------------------------------------------------
