@@ -12,7 +12,8 @@ searches:
   - {name: mcts, iterations: 300}
   - {name: lookahead}
   - {name: ho, label: ho-paper, exploration_calls: 10, exploitation_calls: 30,
-     unexplored: ignore, reuse_tree: false}
+     value: tree, unexplored: ignore, reuse_tree: false, min_path_prob: 0,
+     ucb_relative: false, prevention_base: path, leaf_priority: probability}
   - {name: ho, exploration_calls: 10, exploitation_calls: 30}
 runs: 11
 scenarios: predefined

@@ -17,7 +17,7 @@ searches:
   - {name: lookahead}
   - {name: ho, label: ho-paper, exploration_calls: 10, exploitation_calls: 30,
      value: tree, unexplored: ignore, reuse_tree: false, min_path_prob: 0,
-     ucb_relative: false}
+     ucb_relative: false, prevention_base: path, leaf_priority: probability}
   - {name: ho, exploration_calls: 10, exploitation_calls: 30}
 runs: 11
 scenarios: predefined
