@@ -1,0 +1,1 @@
+domain: {name: incapacitated, regime: paper, assemblies: 1, seed: 100}
