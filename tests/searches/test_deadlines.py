@@ -117,3 +117,38 @@ def test_every_search_with_a_tiny_budget_answers_a_valid_action(name, options):
     d = search.decide(state, domain, _cpsat())
     check_action(state, make_action(d.action))
     assert d.stats["budget_s"] == 1e-3
+
+
+
+def test_ho_reserves_the_overheads_of_earlier_decisions_from_its_first_iteration(monkeypatch):
+    """A decision's first iteration reserves the overheads measured in earlier decisions
+    (model building and integration beyond a call's limit), not only what its own
+    iterations measure: without that, the first iteration of a warm decision got the whole
+    time left and outlasted the budget by its overhead."""
+    from hindsched.searches import ho as ho_module
+
+    reserved: list[tuple[float, float]] = []  # per decision, at its first iteration
+
+    class Spy(ho_module._Run):
+        def iterate(self, node, mitigate, prevent):
+            if self.counts["iterations"] == 0 and not self.stopped:
+                reserved.append((self.overhead_s, self.root_overhead_s))
+            return super().iterate(node, mitigate, prevent)
+
+    monkeypatch.setattr(ho_module, "_Run", Spy)
+    domain, state = _cell()
+    ho = HindsightOptimization({**HO, "max_time_s": 0.5})
+    ho.decide(state, domain, _cpsat())
+    assert reserved == [(0.0, 0.0)]  # nothing measured before the first decision
+    (measured,) = ho._overheads
+    assert max(measured) > 0  # a call's plan is built and merged after its solve
+    d = ho.decide(state, domain, _cpsat())
+    assert reserved[1] == measured
+    check_action(state, make_action(d.action))  # raises if invalid
+
+
+def test_ho_without_a_budget_measures_no_overheads():
+    domain, state = _cell()
+    ho = HindsightOptimization(HO)
+    ho.decide(state, domain, _cpsat())
+    assert not getattr(ho, "_overheads", None)

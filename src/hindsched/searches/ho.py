@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from collections.abc import Callable, Mapping
 from typing import Any, Literal
 
@@ -74,6 +75,10 @@ __all__ = ["HOOptions", "HindsightOptimization"]
 _MIN_CALL_S = 0.05
 """Under a wall-clock budget, the least time limit a call of an iteration gets; an
 iteration whose calls cannot each have it (and their measured overhead) is not started."""
+
+_OVERHEAD_WINDOW = 16
+"""Decisions whose measured overheads a decision under a wall-clock budget reserves from its
+first iteration on (the largest of them)."""
 
 _FIRST_RESERVE = 0.1
 """Share of the time left that the root's first solve, cut to the budget, leaves at least
@@ -214,12 +219,21 @@ class HindsightOptimization(Search):
         calls0, hits0 = planner.calls, planner.hits
         tree = self._tree_for(state, domain)
         run = _Run(self.options, tree, planner, began)
-        run.root_overhead_s = getattr(self, "_root_overhead_s", 0.0)  # measured before
+        # overheads measured in the last decisions (a snapshot of an older version has none):
+        # a warm decision's first iteration reserves them as later iterations do
+        recent: deque[tuple[float, float]] = getattr(self, "_overheads", None) or deque(
+            maxlen=_OVERHEAD_WINDOW
+        )
+        if recent:
+            run.overhead_s = max(o for o, _ in recent)
+            run.root_overhead_s = max(r for _, r in recent)
         if not tree.root.explored:
             run.recover(tree.root)
         run.explore()
         run.exploit()
-        self._root_overhead_s = run.root_overhead_s
+        if run.deadline is not None:
+            recent.append((run.seen_overhead_s, run.seen_root_overhead_s))
+        self._overheads = recent
         best = tree.best_action()
         if best is None:
             raise InvalidActionError(
@@ -372,6 +386,8 @@ class _Run:
         self.deadline = None if options.max_time_s is None else began + options.max_time_s
         self.overhead_s = 0.0  # measured: how long an iteration's round outlasts its limit
         self.root_overhead_s = 0.0  # measured: how long a root solve's iteration outlasts it
+        self.seen_overhead_s = 0.0  # the two as measured in this decision (not carried over)
+        self.seen_root_overhead_s = 0.0
         self.stopped = False  # an iteration was not started: no time left for its calls
         self._limit: float | None = None  # the time limit of the calls under way
         self.counts = {
@@ -470,10 +486,13 @@ class _Run:
         if limit is None:
             return
         if first:  # a solve that ended early shows at least its plan's integration
-            self.root_overhead_s = max(self.root_overhead_s, elapsed - min(limit, solving))
+            over = elapsed - min(limit, solving)
+            self.seen_root_overhead_s = max(self.seen_root_overhead_s, over)
+            self.root_overhead_s = max(self.root_overhead_s, over)
         else:
-            rounds = max(1, self._rounds(len(jobs)))
-            self.overhead_s = max(self.overhead_s, elapsed / rounds - limit)
+            over = elapsed / max(1, self._rounds(len(jobs))) - limit
+            self.seen_overhead_s = max(self.seen_overhead_s, over)
+            self.overhead_s = max(self.overhead_s, over)
         self._limit = None
 
     def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
