@@ -13,6 +13,7 @@ from hindsched.searches.ho import HindsightOptimization, _avoided, _root_action
 from hindsched.searches.planner import Planner, Request
 from hindsched.searches.tree import PolicyTree
 from hindsched.solvers.cpsat import CpSatSolver
+from searches.test_searches import PAPER
 from searches.toy import Stall, prevention_problem
 
 
@@ -75,14 +76,6 @@ def test_without_estimates_impact_is_probability_alone():
     assert failed(tree.select(0.05)) == {"a"}
 
 
-PAPER = {
-    "value": "tree",
-    "unexplored": "ignore",
-    "reuse_tree": False,
-    "min_path_prob": 0.0,
-    "ucb_relative": False,
-    "prevention_base": "path",
-}
 
 
 def test_the_paper_variant_does_not_depend_on_the_leaf_priority():

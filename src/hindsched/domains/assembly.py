@@ -36,7 +36,7 @@ per stage, so e.g. the constraint level does not change the durations.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
 
@@ -64,6 +64,7 @@ __all__ = [
     "round_half_up",
     "stage_rng",
     "team",
+    "with_preset",
 ]
 
 CONSTRAINT_FRACTIONS = {"low": 0.3, "medium": 0.6, "high": 0.9}
@@ -72,6 +73,14 @@ CONSTRAINT_FRACTIONS = {"low": 0.3, "medium": 0.6, "high": 0.9}
 SUBASSEMBLY, MERGE, TEST, EXTERNAL = "subassembly", "merge", "test", "external"
 
 _STAGES = {"durations": 1, "constraint": 2, "remove": 3, "team": 4, "failure": 5, "extra": 6}
+
+
+def with_preset(data: Any, presets: Mapping[str, Mapping[str, Any]]) -> Any:
+    """Raw options with the named ``regime`` preset filled in under the keys not given
+    (a domain's options validator, ``mode="before"``); anything else unchanged."""
+    if isinstance(data, Mapping) and data.get("regime") in presets:
+        return {**presets[str(data["regime"])], **data}
+    return data
 
 
 def stage_rng(seed: int, stage: str) -> np.random.Generator:

@@ -86,6 +86,7 @@ from hindsched.domains.assembly import (
     problem_name,
     round_half_up,
     stage_rng,
+    with_preset,
 )
 
 __all__ = ["REGIMES", "FailureTestingDomain", "FailureTestingOptions"]
@@ -133,10 +134,7 @@ class FailureTestingOptions(TemplateOptions):
     @model_validator(mode="before")
     @classmethod
     def _preset(cls, data: Any) -> Any:
-        # the preset fills only the keys the user did not give
-        if isinstance(data, Mapping) and data.get("regime") in REGIMES:
-            return {**REGIMES[str(data["regime"])], **data}
-        return data
+        return with_preset(data, REGIMES)
 
     @model_validator(mode="after")
     def _ranges(self) -> FailureTestingOptions:

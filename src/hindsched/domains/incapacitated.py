@@ -89,6 +89,7 @@ from hindsched.domains.assembly import (
     round_half_up,
     stage_rng,
     team,
+    with_preset,
 )
 
 __all__ = ["REGIMES", "IncapacitatedDomain", "IncapacitatedOptions"]
@@ -139,10 +140,7 @@ class IncapacitatedOptions(TeamOptions):
     @model_validator(mode="before")
     @classmethod
     def _preset(cls, data: Any) -> Any:
-        # the preset fills only the keys the user did not give
-        if isinstance(data, Mapping) and data.get("regime") in REGIMES:
-            return {**REGIMES[str(data["regime"])], **data}
-        return data
+        return with_preset(data, REGIMES)
 
     @model_validator(mode="after")
     def _ranges(self) -> IncapacitatedOptions:
