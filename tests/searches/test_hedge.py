@@ -105,3 +105,75 @@ def test_static_hedge_training_mean_is_the_mean_of_its_simulations():
     assert search._training["training_mean"] == pytest.approx(
         statistics.fmean(r.makespan for r in replay)
     )
+
+
+class _Clock:
+    """A stand-in for the training deadline's clock: it moves only when told to."""
+
+    def __init__(self, step: float = 0.0) -> None:
+        self.now = 0.0
+        self.step = step
+
+    def __call__(self) -> float:
+        self.now += self.step
+        return self.now
+
+
+def test_static_hedge_under_a_spent_budget_decides_unhedged_and_says_training_was_cut(
+    monkeypatch,
+):
+    hedge._CHOSEN.clear()
+    monkeypatch.setattr(hedge, "_clock", _Clock(step=1.0))  # every reading a second later
+    problem, domain = prevention_problem(0.5), Stall()  # trained unbounded, X on R1 is hedged
+    search = StaticHedge({"training_scenarios": 4, "max_time_s": 1.0})
+    result = simulate(problem, domain, search, solver(), Scenario(0))
+    assert check_execution(result) == []
+    first = result.stats[0]
+    assert first["trained"] and first["training_cut"] and not first["training_cached"]
+    assert first["hedge"] == [] and first["budget_s"] == 1.0
+    assert search._training["sets_simulated"] == 0 and search._training["training_mean"] is None
+    assert not any(s["training_cut"] for s in result.stats[1:])
+    assert not hedge._CHOSEN  # a cut training is not kept for the next run
+    unbounded = StaticHedge({"training_scenarios": 4})
+    decision = unbounded.decide(State.initial(problem), domain, solver())
+    assert decision.stats["hedge"] == [["X", "R1"]] and not decision.stats["training_cut"]
+
+
+@pytest.mark.parametrize("method", ["greedy", "exhaustive"])
+def test_a_training_cut_mid_set_keeps_the_best_set_it_finished(monkeypatch, method):
+    hedge._CHOSEN.clear()
+    clock = _Clock()
+    monkeypatch.setattr(hedge, "_clock", clock)
+    real = hedge.simulate
+
+    def one_second_each(*args, **kwargs):  # a training simulation takes a second
+        result = real(*args, **kwargs)
+        clock.now += 1.0
+        return result
+
+    monkeypatch.setattr(hedge, "simulate", one_second_each)
+    problem, domain = prevention_problem(0.5), Stall()
+    # deadline at 5 s: the empty set's 4 simulations end at 4 s, X-on-R1's second at 6 s
+    search = StaticHedge({"training_scenarios": 4, "method": method, "max_time_s": 10.0})
+    decision = search.decide(State.initial(problem), domain, solver())
+    assert decision.stats["training_cut"] and decision.stats["unexplored"] == 1
+    assert decision.stats["hedge"] == []
+    assert search._training["sets_simulated"] == 1
+    unhedged = [
+        real(problem, domain, hedge.HedgedReplanning({}, lambda s: frozenset()), solver(), sc)
+        for sc in search.training_scenarios(problem, domain)
+    ]
+    assert search._training["training_mean"] == pytest.approx(
+        statistics.fmean(r.makespan for r in unhedged)
+    )
+    assert decision.action == make_action([("X", "R1"), ("Z", "R2")])
+
+
+def test_static_hedge_with_room_in_its_budget_trains_fully_and_keeps_the_training():
+    hedge._CHOSEN.clear()
+    problem, domain = prevention_problem(0.5), Stall()
+    bounded = StaticHedge({"training_scenarios": 4, "max_time_s": 1000.0})
+    decision = bounded.decide(State.initial(problem), domain, solver())
+    assert not decision.stats["training_cut"] and decision.stats["hedge"] == [["X", "R1"]]
+    again = StaticHedge({"training_scenarios": 4}).decide(State.initial(problem), domain, solver())
+    assert again.stats["training_cached"] and again.stats["hedge"] == [["X", "R1"]]
