@@ -71,6 +71,25 @@ def test_a_request_spent_before_its_search_still_gets_a_valid_action(app, monkey
         assert check_planned(schedule, state, Domain()) == []
 
 
+def test_a_static_hedge_cells_first_decision_trains_within_the_budget(app, monkeypatch):
+    from hindsched.searches import hedge
+
+    hedge._CHOSEN.clear()
+    readings = iter(range(10**6))  # each reading of the training's clock a second later
+    monkeypatch.setattr(hedge, "_clock", lambda: float(next(readings)))
+    with TestClient(app) as c:
+        cell = create_cell(c, {"search": {"name": "static-hedge", "training_scenarios": 3}})
+        nxt = c.get(f"/cells/{cell}/next", params={"budget_s": 1.0}).json()
+        stats = nxt["stats"]
+        assert stats["trained"] and stats["training_cut"] and stats["hedge"] == []
+        assert stats["budget_s"] == nxt["search_budget_s"]
+        state = State.initial(read_problem(CELL))
+        pairs = [(a["task"], a["agent"]) for a in nxt["assignments"]]
+        check_action(state, make_action(pairs))
+        schedule = c.get(f"/cells/{cell}/schedule").json()
+        assert check_planned(schedule, state, Domain()) == []
+
+
 def test_without_a_budget_the_search_has_none(app):
     with TestClient(app) as c:
         cell = create_cell(c)

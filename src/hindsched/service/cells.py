@@ -320,12 +320,13 @@ class Cells:
                 return {"cell": cell_id, **idle}, None
             self._flush(cell)  # the previous decision's, if its reply never got to it
             given = None
+            spent = time.perf_counter() - arrived
             if budget_s is not None and _budgeted(cell.search):
-                given = self.lateness.search_budget(budget_s, time.perf_counter() - arrived)
+                given = self.lateness.search_budget(budget_s, spent)
             with _budget(cell.search, given):
                 decision = cell.search.decide(state, cell.domain, cell.solver)
             ended = time.perf_counter()
-            record = decision_record(decision, state, seq, budget_s, given)
+            record = decision_record(decision, state, seq, budget_s, given, spent)
             self.store.add_decision(cell_id, seq, record)
             with cell.lock:  # views read the decisions under it
                 cell.decisions[seq] = record

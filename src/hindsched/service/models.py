@@ -163,6 +163,11 @@ class NextAction(BaseModel):
         description="what the search had of it (max_time_s): budget_s less the request's "
         "time before the search and the measured allowance for the work after it",
     )
+    before_search_s: float | None = Field(
+        default=None,
+        description="the request's time from its arrival to its search's start (waiting "
+        "for the cell, storing the previous snapshot)",
+    )
     wall_time_s: float = Field(description="planning time")
     stats: dict[str, Any] = Field(description="the search's statistics")
 

@@ -127,10 +127,12 @@ def decision_record(
     seq: int,
     budget_s: float | None,
     search_budget_s: float | None = None,
+    before_s: float | None = None,
 ) -> dict:
     """A decision as the service answers it (``Decision.stats["alternatives"]`` by the
     convention the searches share, else the chosen action alone), under the request's
-    ``budget_s`` of which the search had ``search_budget_s``."""
+    ``budget_s`` of which the search had ``search_budget_s``, after ``before_s`` of the
+    request's own work."""
     stats = dict(decision.stats)
     chosen = _assignments(decision.action)
     expected = decision.expected_makespan
@@ -156,6 +158,7 @@ def decision_record(
             "reason": None,
             "budget_s": budget_s,
             "search_budget_s": search_budget_s,
+            "before_search_s": None if before_s is None else round(before_s, 4),
             "wall_time_s": round(decision.wall_time_s, 4),
             "stats": stats,
         }
@@ -184,6 +187,7 @@ def nothing_to_decide(state: State, seq: int, budget_s: float | None) -> dict | 
         else "no idle agent can start a ready task: wait for the next end",
         "budget_s": budget_s,
         "search_budget_s": None,
+        "before_search_s": None,
         "wall_time_s": 0.0,
         "stats": {},
     }
