@@ -13,7 +13,10 @@ epoch. It measures
 - event posts per second (one client posting the run's events back to back, on
   fresh cells, and four clients at once);
 - after ``kill -9``: seconds from restarting the process to its first answer, and
-  whether every cell's state and event log are as before (nothing lost).
+  whether every cell's state and event log are as before (nothing lost);
+- per decision (``requests`` in the JSON): its latency, the server's time before the
+  search, the search's budget and time, whether a failure came just before, and a few of
+  ``ho``'s stats, to tell which requests outlast their budget and why.
 
 Latencies are wall clock as the client sees them (request sent to reply read, with
 the package's standard-library client, :mod:`hindsched.service.client`), so they
@@ -29,18 +32,16 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
-import sys
 import tempfile
 import threading
 import time
 from pathlib import Path
 from typing import Any
 
+from hindsched.core.errors import HindschedError
 from hindsched.core.plugins import get_plugin
 from hindsched.service.client import CellDriver, Client, ServiceError, TransportError, create_cell
-
-ROOT = Path(__file__).resolve().parents[1]
+from hindsched.service.process import ServerProcess
 
 CONFIG = """\
 # the service benchmark: ho as configured for the paper's study (20/40 calls), its wall-clock
@@ -52,31 +53,11 @@ searches:
 """
 
 
-class Server:
-    """``hindsched serve`` as a child process."""
-
-    def __init__(self, config: Path, db: Path, synchronous: str = "normal") -> None:
-        env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-        args = ["serve", str(config), "--port", "0", "--db", str(db), "--log-level", "warning"]
-        args += ["--synchronous", synchronous]
-        self.began = time.perf_counter()
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "hindsched", *args],
-            stdout=subprocess.PIPE,
-            stderr=subprocess.DEVNULL,
-            text=True,
-            env=env,
-        )
-        assert self.proc.stdout is not None
-        line = self.proc.stdout.readline()
-        if "http://" not in line:
-            self.proc.kill()
-            raise SystemExit(f"benchmarks/service.py: the server did not start: {line!r}")
-        self.url = "http://" + line.split("http://", 1)[1].split()[0]
-
-    def kill(self) -> None:
-        self.proc.kill()
-        self.proc.wait(30)
+def _server(config: Path, db: Path, synchronous: str = "normal") -> ServerProcess:
+    try:
+        return ServerProcess(config, db, ["--synchronous", synchronous])
+    except HindschedError as err:
+        raise SystemExit(f"benchmarks/service.py: {err}") from None
 
 
 def _domain(assemblies: int, seed: int) -> tuple[Any, Any]:
@@ -84,8 +65,35 @@ def _domain(assemblies: int, seed: int) -> tuple[Any, Any]:
     return domain, domain.generate()
 
 
+_STATS = ("iterations", "recovery", "fallback", "solver_calls", "tree_states", "used_s")
+
+
+def _requests(run: int, ctl: CellDriver) -> list[dict[str, Any]]:
+    """Each decision of a run as the controller saw it: latency, the server's split of it
+    (before the search, the search's budget and time), whether a failure came just before."""
+    out, seen = [], 0
+    for k, (d, latency) in enumerate(zip(ctl.decisions, ctl.next_s, strict=True)):
+        fail = any(e["type"] == "fail" for e in ctl.events[seen : d["seq"]])
+        seen = d["seq"]
+        out.append(
+            {
+                "run": run,
+                "k": k,
+                "seq": d["seq"],
+                "latency_s": round(latency, 4),
+                "budget_s": d["budget_s"],
+                "before_search_s": d.get("before_search_s"),
+                "search_budget_s": d["search_budget_s"],
+                "wall_time_s": d["wall_time_s"],
+                "after_fail": fail,
+                **{x: d["stats"].get(x) for x in _STATS},
+            }
+        )
+    return out
+
+
 def replay_rate(
-    server: Server, body: dict, runs: list[list[dict]], clients: int
+    server: ServerProcess, body: dict, runs: list[list[dict]], clients: int
 ) -> tuple[float, float]:
     """Events per second when ``clients`` clients post recorded runs to fresh cells, and per
     CPU second of the server (a figure the machine's load does not change)."""
@@ -135,7 +143,7 @@ def cpu_s(pid: int) -> float:
 
 def restart(config: Path, db: Path, before: list[Any]) -> dict[str, Any]:
     """Restart on the same database; time to the first answer; whether all came back."""
-    server = Server(config, db)
+    server = _server(config, db)
     with Client(server.url, timeout=120) as c:
         while True:
             try:
@@ -176,10 +184,10 @@ def main(argv: list[str] | None = None) -> int:
         config.write_text(CONFIG.format(seed=args.seed, det=args.det))
         body = {"domain": {"name": "incapacitated", "assemblies": assemblies, "seed": args.seed}}
         db = work / f"cells-{assemblies}.sqlite"
-        server = Server(config, db)
+        server = _server(config, db)
         domain, problem = _domain(assemblies, args.seed)
         first, warm, decide, posts, recorded = [], [], [], [], []
-        first_search, warm_search = [], []
+        first_search, warm_search, requests = [], [], []
         with Client(server.url, timeout=300) as c:
             for run in range(args.runs):
                 try:
@@ -194,6 +202,7 @@ def main(argv: list[str] | None = None) -> int:
                 warm_search += [d["search_budget_s"] for d in ctl.decisions[1:]]
                 posts += ctl.post_s
                 recorded.append(ctl.events)
+                requests += _requests(run, ctl)
                 print(
                     f"{len(problem.tasks)} tasks, run {run}: makespan {ctl.state.time}, "
                     f"{len(ctl.next_s)} decisions, first {ctl.next_s[0]:.3f} s, warm median "
@@ -205,7 +214,7 @@ def main(argv: list[str] | None = None) -> int:
             before = snapshot(c)
         server.kill()
         back = restart(config, db, before)
-        full = Server(config, work / f"full-{assemblies}.sqlite", "full")
+        full = _server(config, work / f"full-{assemblies}.sqlite", "full")
         rate_full, _ = replay_rate(full, body, recorded, 1)
         full.kill()
         q = statistics.quantiles(warm, n=10) if len(warm) > 1 else [float("nan")] * 9
@@ -231,6 +240,7 @@ def main(argv: list[str] | None = None) -> int:
             "restart": back,
         }
         results["sizes"][str(len(problem.tasks))] = row
+        results.setdefault("requests", {})[str(len(problem.tasks))] = requests
         print(json.dumps(row), flush=True)
     results["load_after"] = os.getloadavg()
     if args.output:

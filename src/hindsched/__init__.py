@@ -1,7 +1,7 @@
 """hindsched: proactive, contingency-aware task allocation and scheduling for
 multi-robot multi-human cells by hindsight optimization."""
 
-from hindsched.core.domain import FAILURE, Attempt, Domain, Outcome, Scenario
+from hindsched.core.domain import FAILURE, Attempt, Domain, Outcome, Scenario, failure_end
 from hindsched.core.dynamics import (
     Action,
     Event,
@@ -92,6 +92,7 @@ __all__ = [
     "determinize",
     "evaluation_scenarios",
     "extract_trajectory",
+    "failure_end",
     "get_plugin",
     "hookimpl",
     "human_duration",

@@ -139,12 +139,47 @@ def test_ho_reserves_the_overheads_of_earlier_decisions_from_its_first_iteration
     domain, state = _cell()
     ho = HindsightOptimization({**HO, "max_time_s": 0.5})
     ho.decide(state, domain, _cpsat())
-    assert reserved == [(0.0, 0.0)]  # nothing measured before the first decision
+    assert reserved == [(None, 0.0)]  # nothing measured before the first decision
     (measured,) = ho._overheads
-    assert max(measured) > 0  # a call's plan is built and merged after its solve
+    assert measured[1] > 0  # a call's plan is built and merged after its solve
     d = ho.decide(state, domain, _cpsat())
     assert reserved[1] == measured
     check_action(state, make_action(d.action))  # raises if invalid
+
+
+def test_ho_measures_the_overhead_of_calls_that_end_before_their_limit():
+    """Calls that end early (a roomy budget) still show the time outside the solver (their
+    plans built and merged): measured as that, not as a negative time beyond the limit."""
+    domain, state = _cell()
+    ho = HindsightOptimization({**HO, "max_time_s": 600})
+    d = ho.decide(state, domain, _cpsat())
+    assert d.stats["iterations"] > 1  # the budget did not bind: iterations after the root's
+    ((calls, root),) = ho._overheads
+    assert calls is not None and calls > 0 and root > 0
+
+
+def test_until_a_call_is_measured_ho_reserves_a_root_solves_overhead(monkeypatch):
+    """A first decision may solve only the root: the next decision's calls then reserve the
+    root solve's overhead, not nothing (which let a warm decision's first iteration outlast
+    the budget by its calls' overheads)."""
+    from collections import deque
+
+    from hindsched.searches import ho as ho_module
+
+    reserved: list[float] = []
+
+    class Spy(ho_module._Run):
+        def iterate(self, node, mitigate, prevent):
+            if node is not self.tree.root and not reserved:
+                reserved.append(self._call_overhead())
+            return super().iterate(node, mitigate, prevent)
+
+    monkeypatch.setattr(ho_module, "_Run", Spy)
+    domain, state = _cell()
+    ho = HindsightOptimization({**HO, "max_time_s": 600})
+    ho._overheads = deque([(None, 0.125)], maxlen=ho_module._OVERHEAD_WINDOW)
+    ho.decide(state, domain, _cpsat())
+    assert reserved == [0.125]
 
 
 def test_ho_without_a_budget_measures_no_overheads():

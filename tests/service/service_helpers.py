@@ -1,4 +1,5 @@
-"""What the service tests share: the served config, the server as a process, a checker.
+"""What the service tests share: the served config, the server as a process
+(:class:`hindsched.service.process.ServerProcess`), checkers and comparisons.
 
 Cells are driven like a cell controller by :class:`hindsched.service.client.CellDriver`
 (``Driver`` here), through the test client or over loopback with the package's client.
@@ -10,13 +11,15 @@ from pathlib import Path
 from typing import Any
 
 from hindsched.core.domain import Domain
-from hindsched.core.dynamics import apply_action, make_action
+from hindsched.core.dynamics import apply_action, check_action, make_action
+from hindsched.core.plugins import get_plugin
+from hindsched.core.problem_file import read_problem
 from hindsched.core.schedule import Assignment, Schedule, Status, check_schedule
 from hindsched.core.scheduling import determinize
-from hindsched.core.simulator import check_execution
+from hindsched.core.simulator import RunResult, check_execution
 from hindsched.core.state import State
 from hindsched.service.client import CellDriver as Driver
-from hindsched.service.client import Client
+from hindsched.service.process import ServerProcess as Server
 
 ROOT = Path(__file__).resolve().parents[2]
 CELL = ROOT / "examples" / "cell.yaml"
@@ -50,71 +53,48 @@ def check_planned(schedule: dict[str, Any], state: State, domain: Domain) -> lis
     return check_schedule(determinize(s, domain), sched)
 
 
+def check_first_answer(client: Any, cell: int, answer: dict[str, Any]) -> None:
+    """A first ``next`` answer of a cell of the example problem is a valid action there,
+    and the cell's planned schedule passes the checker (raises or asserts otherwise)."""
+    state = State.initial(read_problem(CELL))
+    pairs = [(a["task"], a["agent"]) for a in answer["assignments"]]
+    check_action(state, make_action(pairs))
+    schedule = client.get(f"/cells/{cell}/schedule").json()
+    assert check_planned(schedule, state, Domain()) == []
+
+
+def plugin(kind: str, spec: dict[str, Any]) -> Any:
+    """The plugin a run-config mapping (``{"name": ..., options}``) names."""
+    return get_plugin(kind, spec["name"])({k: v for k, v in spec.items() if k != "name"})
+
+
+def executed(run: RunResult) -> list[tuple[str, str, int, int]]:
+    """A run's executed tasks as (task, agent, start, end), in order."""
+    return [(e.task, e.agent, e.start, e.end) for e in run.schedule]
+
+
+def assert_same_decision(got: dict[str, Any], expected: dict[str, Any]) -> None:
+    """Two ``next`` answers decide alike: the action, its expected makespan and the search's
+    stats but its wall clock (``used_s``)."""
+    assert got["assignments"] == expected["assignments"]
+    assert got["expected_makespan"] == expected["expected_makespan"]
+    wall = ("used_s",)
+    assert {k: v for k, v in got["stats"].items() if k not in wall} == {
+        k: v for k, v in expected["stats"].items() if k not in wall
+    }
+
+
 __all__ = [
     "CELL",
     "CONFIG",
     "ROOT",
     "Driver",
     "Server",
+    "assert_same_decision",
     "check_execution",
+    "check_first_answer",
     "check_planned",
+    "executed",
+    "plugin",
     "write_config",
 ]
-
-
-class Server:
-    """``hindsched serve`` as a process on 127.0.0.1 (a free port), for crash, load and
-    browser tests; stopped by :meth:`kill` (SIGKILL) or :meth:`stop`."""
-
-    def __init__(self, config: Path, db: Path, startup_s: float = 60.0) -> None:
-        import os
-        import subprocess
-        import sys
-        import time
-
-        env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-        args = ["serve", str(config), "--port", "0", "--db", str(db), "--log-level", "warning"]
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "hindsched", *args],
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-            env=env,
-        )
-        began = time.monotonic()
-        assert self.proc.stdout is not None
-        line = self.proc.stdout.readline()  # the address line, printed once bound
-        if "http://" not in line:
-            self.proc.kill()
-            raise AssertionError(f"server did not start: {line!r} {self.proc.stderr.read()}")
-        self.url = line.split("http://", 1)[1].split()[0]
-        self.url = "http://" + self.url
-        self.started_s = time.monotonic() - began
-
-    def client(self) -> Client:
-        """The package's client (standard library) on this server."""
-        return Client(self.url, timeout=120)
-
-    def kill(self) -> None:
-        """``kill -9``."""
-        self.proc.kill()
-        self.proc.wait(30)
-        self._close()
-
-    def stop(self) -> None:
-        """Ctrl-C: a graceful stop."""
-        import signal
-
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(20)
-            except Exception:
-                self.proc.kill()
-                self.proc.wait(10)
-        self._close()
-
-    def _close(self) -> None:
-        for stream in (self.proc.stdout, self.proc.stderr):
-            if stream is not None:
-                stream.close()

@@ -6,7 +6,15 @@ import sqlite3
 
 import pytest
 from fastapi.testclient import TestClient
-from service_helpers import CELL, Driver, check_execution, check_planned, write_config
+from service_helpers import (
+    CELL,
+    Driver,
+    assert_same_decision,
+    check_execution,
+    check_planned,
+    executed,
+    plugin,
+)
 
 from hindsched.core.domain import Domain, Scenario
 from hindsched.core.dynamics import check_action, make_action
@@ -23,15 +31,9 @@ HO = {"name": "ho", "exploration_calls": 2, "exploitation_calls": 4}
 
 
 @pytest.fixture
-def config(tmp_path):
-    """The served run config (the example cell, a small ``ho``)."""
-    return write_config(tmp_path)
-
-
-@pytest.fixture
-def client(tmp_path, config):
-    """A test client of a fresh app (lifespan run) on ``tmp_path/cells.sqlite``."""
-    with TestClient(create_app(config, tmp_path / "cells.sqlite")) as c:
+def client(app):
+    """A test client of a fresh app (lifespan run)."""
+    with TestClient(app) as c:
         yield c
 
 
@@ -81,18 +83,10 @@ def test_a_run_through_the_api_is_the_simulators_run(client, search):
         cell = new_cell(client, problem=dump_problem(problem), search=search, solver=SOLVER)
         ours = Driver(client, cell, problem, domain, seed).run()
         assert check_execution(ours) == []
-        name = search["name"]
-        options = {k: v for k, v in search.items() if k != "name"}
         theirs = simulate(
-            problem,
-            Domain(),
-            get_plugin("search", name)(options),
-            get_plugin("solver", "cpsat")({k: v for k, v in SOLVER.items() if k != "name"}),
-            Scenario(seed),
+            problem, Domain(), plugin("search", search), plugin("solver", SOLVER), Scenario(seed)
         )
-        assert [(e.task, e.agent, e.start, e.end) for e in ours.schedule] == [
-            (e.task, e.agent, e.start, e.end) for e in theirs.schedule
-        ]
+        assert executed(ours) == executed(theirs)
         state = client.get(f"/cells/{cell}").json()
         assert state["complete"] and state["time"] == theirs.makespan
         done = client.get(f"/cells/{cell}/next").json()
@@ -103,9 +97,9 @@ def test_a_failed_test_names_its_culprits_and_runs_as_in_the_simulator(client):
     """failure_testing: a test can fail in several ways; the fail event names the tasks it
     revealed (``failed``), and the rework follows as in the simulator."""
     spec = {"name": "failure_testing", "assemblies": 1, "tasks": 12, "seed": 2}
-    domain = get_plugin("domain", "failure_testing")({k: v for k, v in spec.items() if k != "name"})
+    domain = plugin("domain", spec)
     problem = domain.generate()
-    solver = get_plugin("solver", "cpsat")({k: v for k, v in SOLVER.items() if k != "name"})
+    solver = plugin("solver", SOLVER)
     seed = next(
         s
         for s in range(50)
@@ -117,9 +111,7 @@ def test_a_failed_test_names_its_culprits_and_runs_as_in_the_simulator(client):
     cell = new_cell(client, domain=spec, search={"name": "reactive"}, solver=SOLVER)
     ours = Driver(client, cell, problem, domain, seed).run()
     assert check_execution(ours) == []
-    assert [(e.task, e.agent, e.start, e.end) for e in ours.schedule] == [
-        (e.task, e.agent, e.start, e.end) for e in theirs.schedule
-    ]
+    assert executed(ours) == executed(theirs)
     fails = [e for e in client.get(f"/cells/{cell}/events").json() if e["type"] == "fail"]
     assert fails and all(e["failed"] for e in fails)
 
@@ -127,7 +119,7 @@ def test_a_failed_test_names_its_culprits_and_runs_as_in_the_simulator(client):
 def test_a_fail_that_could_be_several_contingencies_must_name_them(client):
     spec = {"name": "failure_testing", "assemblies": 1, "tasks": 12, "seed": 2}
     cell = new_cell(client, domain=spec, search={"name": "reactive"})
-    domain = get_plugin("domain", "failure_testing")({k: v for k, v in spec.items() if k != "name"})
+    domain = plugin("domain", spec)
     state = State.initial(domain.generate())
 
     def post(**event):
@@ -300,10 +292,7 @@ def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path,
         assert strip(before) == strip(reference_state)
         assert c.get(f"/cells/{cell}/events").json() == events
         again = c.get(f"/cells/{cell}/next").json()
-    assert again["assignments"] == reference["assignments"]
-    assert again["expected_makespan"] == reference["expected_makespan"]
-    wall = lambda s: {k: v for k, v in s.items() if k != "used_s"}  # noqa: E731
-    assert wall(again["stats"]) == wall(reference["stats"])  # used_s is wall clock
+    assert_same_decision(again, reference)
 
 
 def test_alternatives_a_search_reports_are_answered_best_first():

@@ -10,21 +10,11 @@ import time
 
 import pytest
 from fastapi.testclient import TestClient
-from service_helpers import CELL, check_planned, write_config
+from service_helpers import check_first_answer
 
-from hindsched.core.domain import Domain
-from hindsched.core.dynamics import check_action, make_action
-from hindsched.core.problem_file import read_problem
-from hindsched.core.state import State
-from hindsched.service import create_app
 from hindsched.service.budget import MIN_SEARCH_S, Lateness
 from hindsched.service.cells import Cells
 from hindsched.service.client import Client, ServiceError, TransportError, create_cell
-
-
-@pytest.fixture
-def app(tmp_path):
-    return create_app(write_config(tmp_path), tmp_path / "cells.sqlite")
 
 
 def _slow_bookkeeping(monkeypatch, seconds: float) -> None:
@@ -64,11 +54,7 @@ def test_a_request_spent_before_its_search_still_gets_a_valid_action(app, monkey
         _slow_bookkeeping(monkeypatch, 0.3)
         nxt = c.get(f"/cells/{cell}/next", params={"budget_s": 0.1}).json()
         assert nxt["search_budget_s"] == MIN_SEARCH_S
-        state = State.initial(read_problem(CELL))
-        pairs = [(a["task"], a["agent"]) for a in nxt["assignments"]]
-        check_action(state, make_action(pairs))
-        schedule = c.get(f"/cells/{cell}/schedule").json()
-        assert check_planned(schedule, state, Domain()) == []
+        check_first_answer(c, cell, nxt)
 
 
 def test_a_static_hedge_cells_first_decision_trains_within_the_budget(app, monkeypatch):
@@ -83,11 +69,7 @@ def test_a_static_hedge_cells_first_decision_trains_within_the_budget(app, monke
         stats = nxt["stats"]
         assert stats["trained"] and stats["training_cut"] and stats["hedge"] == []
         assert stats["budget_s"] == nxt["search_budget_s"]
-        state = State.initial(read_problem(CELL))
-        pairs = [(a["task"], a["agent"]) for a in nxt["assignments"]]
-        check_action(state, make_action(pairs))
-        schedule = c.get(f"/cells/{cell}/schedule").json()
-        assert check_planned(schedule, state, Domain()) == []
+        check_first_answer(c, cell, nxt)
 
 
 def test_without_a_budget_the_search_has_none(app):

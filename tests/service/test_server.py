@@ -2,24 +2,17 @@
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 import threading
 
-import pytest
 from fastapi.testclient import TestClient
-from service_helpers import CELL, ROOT, Driver, Server, write_config
+from service_helpers import CELL, Driver, Server, assert_same_decision
 
 from hindsched.core.domain import Domain
 from hindsched.core.problem_file import read_problem
 from hindsched.service import create_app
-
-
-@pytest.fixture
-def config(tmp_path):
-    """The served run config (the example cell, a small ``ho``)."""
-    return write_config(tmp_path)
+from hindsched.service.process import serve_env
 
 
 def test_after_kill_9_every_cell_is_back_and_decides_as_without_the_crash(tmp_path, config):
@@ -52,11 +45,7 @@ def test_after_kill_9_every_cell_is_back_and_decides_as_without_the_crash(tmp_pa
             d = Driver(c, cell, problem, Domain(), seed=3)
             for _ in range(3):
                 d.step()
-            got = c.get(f"/cells/{cell}/next").json()
-            assert got["assignments"] == expected["assignments"]
-            assert got["expected_makespan"] == expected["expected_makespan"]
-            wall = lambda s: {k: v for k, v in s.items() if k != "used_s"}  # noqa: E731
-            assert wall(got["stats"]) == wall(expected["stats"])  # used_s is wall clock
+            assert_same_decision(c.get(f"/cells/{cell}/next").json(), expected)
 
 
 def test_several_clients_at_once_and_a_long_plan_blocks_no_other_cell(tmp_path):
@@ -114,12 +103,11 @@ def _ask(server: Server, cell: int, errors: list[BaseException]) -> None:
 
 
 def _serve(cwd, *args):
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
     return subprocess.run(
         [sys.executable, "-m", "hindsched", "serve", *map(str, args)],
         capture_output=True,
         text=True,
-        env=env,
+        env=serve_env(),
         timeout=120,
         cwd=cwd,
     )

@@ -50,7 +50,8 @@ def timed(owner, name, kind, info=None):
         phases.append((t0, time.perf_counter(), kind, extra))
         return out
 
-    setattr(owner, name, wrapper)
+    static = isinstance(owner.__dict__.get(name), staticmethod)
+    setattr(owner, name, staticmethod(wrapper) if static else wrapper)
 
 
 timed(ho.HindsightOptimization, "decide", "decide")
@@ -157,8 +158,16 @@ def main() -> None:
         for p in r["phases"]:
             kinds[p["kind"]] = round(kinds.get(p["kind"], 0) + p["s"], 4)
         print(
-            r["run"], r["k"], r["latency_s"], "before", r["before_search_s"], "search",
-            r["wall_time_s"], "of", r["search_budget_s"], "fail" if r["after_fail"] else "",
+            r["run"],
+            r["k"],
+            r["latency_s"],
+            "before",
+            r["before_search_s"],
+            "search",
+            r["wall_time_s"],
+            "of",
+            r["search_budget_s"],
+            "fail" if r["after_fail"] else "",
             kinds,
         )
 

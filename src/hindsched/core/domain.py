@@ -3,15 +3,20 @@
 A domain plugin subclasses :class:`Domain`. The base class is a complete, simple
 domain on its own: a task fails with its per-agent ``failure`` probability, after
 its full duration, and a failed task is done again (a copy takes its place
-before its successors). The built-in domains override what they model differently.
+before its successors). The built-in domains override what they model differently;
+what several of them (and plugins) share is here: :meth:`Domain.failure_duration` (when a
+failure ends, with :func:`failure_end` for one detected part-way), :meth:`Domain.foreseen`
+(mitigation's contingency, eq. 13, that :meth:`Domain.anticipate` adds per failing
+attempt) and :meth:`Domain.cached_problem` (contingency problems built once).
 """
 
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Iterable, Mapping
+import math
+from collections.abc import Callable, Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Generic, TypeVar
 
 from hindsched.core.errors import PluginError
 from hindsched.core.frozen import FrozenMap
@@ -20,7 +25,14 @@ from hindsched.core.model import Problem, Task
 from hindsched.core.options import PluginOptions, coerce_options
 from hindsched.core.state import SUCCESS, State
 
-__all__ = ["FAILURE", "Attempt", "Domain", "Outcome", "Scenario"]
+__all__ = [
+    "FAILURE",
+    "Attempt",
+    "Domain",
+    "Outcome",
+    "Scenario",
+    "failure_end",
+]
 
 FAILURE = "failure"
 
@@ -67,6 +79,40 @@ class Scenario:
         return int.from_bytes(digest, "big") / 2.0**64
 
 
+def failure_end(duration: int, fraction: float) -> int:
+    """When an attempt of nominal ``duration`` that fails at ``fraction`` of it ends: the
+    share rounded half up, at least 1 and at most ``duration`` (an instant task: 0)."""
+    if duration <= 0:
+        return duration
+    return min(duration, max(1, math.floor(fraction * duration + 0.5)))  # halves up
+
+
+V = TypeVar("V")
+_CACHE_SIZE = 4096
+
+
+class _Cache(Generic[V]):
+    """Contingency problems a domain built, by key (a pure function of it): at most
+    ``size`` kept (all forgotten when full), none pickled with the domain."""
+
+    def __init__(self, size: int = _CACHE_SIZE) -> None:
+        self.size = size
+        self._built: dict[Hashable, V] = {}
+
+    def get(self, key: Hashable, build: Callable[[], V]) -> V:
+        """The value for ``key``, built by ``build()`` the first time."""
+        value = self._built.get(key)
+        if value is None:
+            value = build()
+            if len(self._built) >= self.size:
+                self._built.clear()
+            self._built[key] = value
+        return value
+
+    def __getstate__(self) -> dict[str, object]:
+        return {"size": self.size, "_built": {}}
+
+
 class Domain:
     """Base class of domain plugins (and the generic domain of problem files)."""
 
@@ -81,6 +127,14 @@ class Domain:
         """A problem instance for these options (``seed`` overrides the options' seed)."""
         raise PluginError(f"domain {self.name} does not generate problems")
 
+    def cached_problem(self, key: Hashable, build: Callable[[], Problem]) -> Problem:
+        """``build()``, made once per ``key`` that determines it (a contingency problem F
+        builds often): kept while the domain lives, never pickled with it."""
+        cache: _Cache[Problem] | None = self.__dict__.get("_problems")
+        if cache is None:
+            cache = self.__dict__["_problems"] = _Cache()
+        return cache.get(key, build)
+
     # -- T(s_tau, a, s'_tau) ------------------------------------------------------------------
     def outcomes(self, state: State, task: str, agent: str) -> tuple[Outcome, ...]:
         """The outcome distribution of ``agent`` doing ``task`` from ``state``."""
@@ -90,8 +144,13 @@ class Domain:
         if p <= 0.0:
             return (Outcome(SUCCESS, 1.0, d),)
         if p >= 1.0:
-            return (Outcome(FAILURE, 1.0, d),)
-        return (Outcome(SUCCESS, 1.0 - p, d), Outcome(FAILURE, p, d))
+            return (Outcome(FAILURE, 1.0, self.failure_duration(d)),)
+        return (Outcome(SUCCESS, 1.0 - p, d), Outcome(FAILURE, p, self.failure_duration(d)))
+
+    def failure_duration(self, duration: int) -> int:
+        """How long a failed attempt of nominal ``duration`` lasts: here all of it (a domain
+        whose failures show part-way returns :func:`failure_end` of its fraction)."""
+        return duration
 
     def planned_outcome(
         self, state: State, task: str, agent: str, failing: frozenset[Attempt] = frozenset()
@@ -129,8 +188,15 @@ class Domain:
             outcome = self.planned_outcome(current, task, agent, frozenset({(task, agent)}))
             if outcome.nominal:
                 continue
-            current = current.with_problem(self.contingency(current, task, agent, outcome))
+            current = current.with_problem(self.foreseen(current, task, agent, outcome))
         return current.problem
+
+    def foreseen(self, state: State, task: str, agent: str, outcome: Outcome) -> Problem:
+        """The problem of ``state`` with the contingency of ``agent`` failing ``task`` (with
+        ``outcome``) added ahead of time, for :meth:`anticipate`: here the contingency
+        itself. A domain whose failure has effects only once it happens (an agent released)
+        adds less, and adds nothing for a failure already foreseen."""
+        return self.contingency(state, task, agent, outcome)
 
     # -- execution against a scenario ---------------------------------------------------------
     def realize(self, state: State, task: str, agent: str, scenario: Scenario) -> Outcome:

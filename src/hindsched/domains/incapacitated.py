@@ -61,19 +61,18 @@ attempt included). Once the failure happens the triple becomes the pair.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
 from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
 from pydantic_core import PydanticCustomError
 
-from hindsched.core.domain import FAILURE, Attempt, Outcome
+from hindsched.core.domain import Outcome, failure_end
 from hindsched.core.errors import ProblemError
 from hindsched.core.htn import Leaf, Seq, replace_leaf
 from hindsched.core.model import Problem, Task
 from hindsched.core.options import PluginOptions
-from hindsched.core.state import SUCCESS, State
+from hindsched.core.state import State
 from hindsched.domains.assembly import (
     MERGE,
     TEST,
@@ -96,7 +95,6 @@ __all__ = ["REGIMES", "IncapacitatedDomain", "IncapacitatedOptions"]
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 RECOVERY, REDO = "recovery", "redo"
-_CACHE_SIZE = 4096
 
 
 REGIMES: dict[str, dict[str, Any]] = {
@@ -167,13 +165,6 @@ class IncapacitatedDomain(AssemblyDomain):
     Options: ClassVar[type[PluginOptions]] = IncapacitatedOptions
     options: IncapacitatedOptions
 
-    def __init__(self, options: PluginOptions | Mapping[str, Any] | None = None) -> None:
-        super().__init__(options)
-        self._contingencies: dict[tuple[Problem, str, str, bool], Problem] = {}
-
-    def __getstate__(self) -> dict[str, object]:
-        return {**self.__dict__, "_contingencies": {}}
-
     # -- instances ----------------------------------------------------------------------------
     def generate(self, seed: int | None = None) -> Problem:
         """A problem for these options; ``seed`` overrides the options' seed."""
@@ -206,20 +197,7 @@ class IncapacitatedDomain(AssemblyDomain):
     # -- T(s_tau, a, s'_tau) ------------------------------------------------------------------
     def failure_duration(self, duration: int) -> int:
         """When a failure ends: ``failure_fraction`` of the nominal duration, at least 1."""
-        if duration <= 0:
-            return duration
-        return min(duration, max(1, round_half_up(self.options.failure_fraction * duration)))
-
-    def outcomes(self, state: State, task: str, agent: str) -> tuple[Outcome, ...]:
-        """Nominal success, or an early failure with the agent's failure probability."""
-        t = state.problem.task(task)
-        d = t.durations[agent]
-        p = t.failure_prob(agent)
-        if p <= 0.0:
-            return (Outcome(SUCCESS, 1.0, d),)
-        if p >= 1.0:
-            return (Outcome(FAILURE, 1.0, self.failure_duration(d)),)
-        return (Outcome(SUCCESS, 1.0 - p, d), Outcome(FAILURE, p, self.failure_duration(d)))
+        return failure_end(duration, self.options.failure_fraction)
 
     # -- F(tau, T, HTN) -----------------------------------------------------------------------
     def contingency(self, state: State, task: str, agent: str, outcome: Outcome) -> Problem:
@@ -229,28 +207,19 @@ class IncapacitatedDomain(AssemblyDomain):
             return state.problem
         return self._contingent(state.problem, task, agent, release=True)
 
-    def anticipate(self, state: State, failing: Iterable[Attempt]) -> Problem:
-        """The recoveries and redos ``failing`` attempts will need, each robot down from
-        its failing attempt's end until recovered (see the module docstring)."""
-        current = state
-        for task, agent in sorted(failing):
-            problem = current.problem
-            if (
-                task not in problem.task_index
-                or current.is_done(task)
-                or f"{task}/redo" in problem.task_index
-            ):
-                continue
-            if self.planned_outcome(current, task, agent, frozenset({(task, agent)})).nominal:
-                continue
-            current = current.with_problem(self._contingent(problem, task, agent, release=False))
-        return current.problem
+    def foreseen(self, state: State, task: str, agent: str, outcome: Outcome) -> Problem:
+        """The recovery and redo a failing attempt will need (mitigation, eq. 13), the robot
+        down from its failing attempt's end until recovered (see the module docstring)."""
+        if f"{task}/redo" in state.problem.task_index:
+            return state.problem
+        return self._contingent(state.problem, task, agent, release=False)
 
     def _contingent(self, problem: Problem, task: str, agent: str, release: bool) -> Problem:
-        key = (problem, task, agent, release)
-        cached = self._contingencies.get(key)
-        if cached is not None:
-            return cached
+        return self.cached_problem(
+            (problem, task, agent, release), lambda: self._build(problem, task, agent, release)
+        )
+
+    def _build(self, problem: Problem, task: str, agent: str, release: bool) -> Problem:
         recover_id = f"{task}/recover"
         pair = (agent, recover_id)
         if recover_id in problem.task_index:  # anticipated already: the failure has happened
@@ -269,11 +238,7 @@ class IncapacitatedDomain(AssemblyDomain):
         redo = Task(f"{task}/redo", t.durations, failure, REDO, {**t.attrs, "origin": task})
         htn = replace_leaf(problem.htn, task, Seq((Leaf(task), Leaf(recover.id), Leaf(redo.id))))
         releases = (*problem.releases, pair if release else (*pair, task))
-        result = problem.replace(tasks=(*problem.tasks, recover, redo), htn=htn, releases=releases)
-        if len(self._contingencies) >= _CACHE_SIZE:
-            self._contingencies.clear()
-        self._contingencies[key] = result
-        return result
+        return problem.replace(tasks=(*problem.tasks, recover, redo), htn=htn, releases=releases)
 
     def _recovery_durations(self, problem: Problem, t: Task, agent: str) -> dict[str, int]:
         humans = [a.id for a in problem.agents if a.kind == "human" and a.id != agent]

@@ -225,8 +225,9 @@ class HindsightOptimization(Search):
             maxlen=_OVERHEAD_WINDOW
         )
         if recent:
-            run.overhead_s = max(o for o, _ in recent)
             run.root_overhead_s = max(r for _, r in recent)
+            measured = [o for o, _ in recent if o is not None]
+            run.overhead_s = max(measured) if measured else None
         if not tree.root.explored:
             run.recover(tree.root)
         run.explore()
@@ -384,9 +385,11 @@ class _Run:
         self.tree = tree
         self.planner = planner
         self.deadline = None if options.max_time_s is None else began + options.max_time_s
-        self.overhead_s = 0.0  # measured: how long an iteration's round outlasts its limit
+        # measured: how long an iteration's round outlasts its limit (None: not yet)
+        self.overhead_s: float | None = None
         self.root_overhead_s = 0.0  # measured: how long a root solve's iteration outlasts it
-        self.seen_overhead_s = 0.0  # the two as measured in this decision (not carried over)
+        # the two as measured in this decision (not carried over; None: no iteration ran)
+        self.seen_overhead_s: float | None = None
         self.seen_root_overhead_s = 0.0
         self.stopped = False  # an iteration was not started: no time left for its calls
         self._limit: float | None = None  # the time limit of the calls under way
@@ -404,6 +407,12 @@ class _Run:
     def out_of_time(self) -> bool:
         return self.deadline is not None and (self.stopped or time.perf_counter() > self.deadline)
 
+    def _call_overhead(self) -> float:
+        """The overhead a call reserves: as measured, or until an iteration's calls were (a
+        first decision may solve the root alone), a root solve's (its model beyond the
+        limit, its plan's integration), which is no smaller."""
+        return self.root_overhead_s if self.overhead_s is None else self.overhead_s
+
     def _rounds(self, calls: int) -> int:
         """Rounds of ``calls`` independent calls (one after another on each worker)."""
         return -(-calls // max(1, self.o.workers))
@@ -413,7 +422,7 @@ class _Run:
         overhead) before the deadline."""
         if self.deadline is None:
             return True
-        need = self._rounds(calls) * (_MIN_CALL_S + self.overhead_s)
+        need = self._rounds(calls) * (_MIN_CALL_S + self._call_overhead())
         return self.deadline - time.perf_counter() >= need
 
     def explore(self) -> None:
@@ -481,18 +490,22 @@ class _Run:
 
     def _measure(self, first: bool, elapsed: float, solving: float, jobs: list[Any]) -> None:
         """What an iteration took beyond its calls' time limit (model building, plans,
-        integration): the overhead later iterations, and later root solves, reserve."""
+        integration): the overhead later iterations, and later root solves, reserve. Calls
+        that ended before their limit show at least the time outside the solver (their
+        plans' integration): ``solving`` is the solver's own time of the calls."""
         limit = self._limit
         if limit is None:
             return
-        if first:  # a solve that ended early shows at least its plan's integration
+        if first:
             over = elapsed - min(limit, solving)
             self.seen_root_overhead_s = max(self.seen_root_overhead_s, over)
             self.root_overhead_s = max(self.root_overhead_s, over)
         else:
-            over = elapsed / max(1, self._rounds(len(jobs))) - limit
-            self.seen_overhead_s = max(self.seen_overhead_s, over)
-            self.overhead_s = max(self.overhead_s, over)
+            rounds = max(1, self._rounds(len(jobs)))
+            on_path = solving * rounds / max(1, len(jobs))  # the calls one worker ran
+            over = max(0.0, (elapsed - min(rounds * limit, on_path)) / rounds)
+            self.seen_overhead_s = max(self.seen_overhead_s or 0.0, over)
+            self.overhead_s = max(self.overhead_s or 0.0, over)
         self._limit = None
 
     def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
@@ -511,7 +524,7 @@ class _Run:
         if first:
             share = max(0.01, left - max(left * _FIRST_RESERVE, self.root_overhead_s))
         else:
-            share = max(_MIN_CALL_S, left / rounds - self.overhead_s)
+            share = max(_MIN_CALL_S, left / rounds - self._call_overhead())
         self._limit = share if limit is None else min(limit, share)
         self.planner.time_limit_s = self._limit
         try:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import importlib.util
 import threading
-import time
 from typing import Any
 
 import numpy as np
@@ -19,36 +18,30 @@ from pydantic import Field
 
 from hindsched.core.errors import ConfigError
 from hindsched.core.schedule import Schedule
-from hindsched.core.scheduling import SchedulingProblem
-from hindsched.core.solver import Solver, SolverOptions
-from hindsched.solvers.milp import MilpModel, Start, build_milp, milp_result, starting_point
+from hindsched.solvers.milp import (
+    MilpModel,
+    MilpOptions,
+    MilpSolver,
+    Start,
+    milp_result,
+    seconds_left,
+)
 
 __all__ = ["HighsOptions", "HighsSolver", "use_highs_threads"]
 
-_MIN_TIME_S = 0.01
 _lock = threading.Lock()
 _pool_threads: int | None = None
 
 
-class HighsOptions(SolverOptions):
+class HighsOptions(MilpOptions):
     """Options of the HiGHS MILP solver."""
 
-    threads: int = Field(default=1, ge=1, description="HiGHS threads")
-    mip_gap: float = Field(
-        default=0.0, ge=0, description="stop at this relative gap (0: prove optimality)"
-    )
-    hint: bool = Field(
-        default=True,
-        description="start from a dispatching-rule schedule; its makespan also sets the big-Ms",
-    )
-    redundant: bool = Field(default=True, description="add the redundant agent-load rows")
-    log: bool = Field(default=False, description="print HiGHS' log")
     parameters: dict[str, Any] = Field(
         default_factory=dict, description="further HiGHS options, by their name"
     )
 
 
-class HighsSolver(Solver):
+class HighsSolver(MilpSolver):
     """HiGHS (through highspy) on the linearised flexible-job-shop MILP (paper eqs. 3-11)."""
 
     name = "highs"
@@ -59,18 +52,9 @@ class HighsSolver(Solver):
     def available(cls) -> bool:
         return importlib.util.find_spec("highspy") is not None
 
-    def _solve(
-        self, problem: SchedulingProblem, warm_start: Schedule | None, time_limit_s: float
-    ) -> Schedule:
-        began = time.perf_counter()
-        start = starting_point(problem, warm_start, self.options.hint)
-        model = build_milp(problem, start.horizon, self.options.redundant)
+    def _solve_model(self, model: MilpModel, start: Start, deadline: float) -> Schedule:
+        highs = self._highs(model, seconds_left(deadline))
         known = start.incumbent
-        if model.infeasible is not None or (
-            known is not None and (known.makespan or 0) <= model.lower
-        ):
-            return milp_result(model, start, None, None, model.infeasible is not None, self.name)
-        highs = self._highs(model, time_limit_s - (time.perf_counter() - began))
         if known is not None:
             values = model.column_values(known)
             if values is not None:
@@ -87,7 +71,7 @@ class HighsSolver(Solver):
         # compiled class it extends has the same methods without that callback
         highs = _Highs()
         _option(highs, "output_flag", self.options.log)
-        _option(highs, "time_limit", max(_MIN_TIME_S, seconds))
+        _option(highs, "time_limit", seconds)
         _option(highs, "threads", self.options.threads)
         _option(highs, "random_seed", self.options.seed)
         _option(highs, "mip_rel_gap", self.options.mip_gap)

@@ -50,24 +50,33 @@ Why this linearisation (each point is a choice against a textbook alternative):
 
 Blocks (an agent idle from the end of one task until another ends) get one more
 disjunction per task that could fall into them, written the same way.
+
+What a backend does around the model is shared too: :class:`MilpOptions` (threads, gap,
+hint, redundant rows, log) and :class:`MilpSolver`, which builds the model from the best
+known start and leaves a subclass only the solve of a model that needs one.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from pydantic import Field
 
 from hindsched.core.schedule import Assignment, Schedule, Status, check_schedule
 from hindsched.core.scheduling import SchedulingProblem
+from hindsched.core.solver import Solver, SolverOptions
 from hindsched.solvers.dispatch import dispatch_schedule
 
 __all__ = [
     "FAMILIES",
     "MilpModel",
+    "MilpOptions",
+    "MilpSolver",
     "Start",
     "build_milp",
     "describe",
@@ -88,6 +97,8 @@ FAMILIES: dict[str, str] = {
 """Row families, in the order their rows appear, with what each enforces."""
 
 _INF = math.inf
+_MIN_TIME_S = 0.01
+"""The least time limit a backend's solve is given."""
 
 
 class _Expr:
@@ -719,6 +730,52 @@ def milp_result(
     lb = min(lb, makespan)
     status = Status.OPTIMAL if lb >= makespan else Status.FEASIBLE
     return Schedule(status, best.assignments, makespan, lb, solver)
+
+
+class MilpOptions(SolverOptions):
+    """Options every MILP backend takes."""
+
+    threads: int = Field(default=1, ge=1, description="solver threads")
+    mip_gap: float = Field(
+        default=0.0, ge=0, description="stop at this relative gap (0: prove optimality)"
+    )
+    hint: bool = Field(
+        default=True,
+        description="start from a dispatching-rule schedule; its makespan also sets the big-Ms",
+    )
+    redundant: bool = Field(default=True, description="add the redundant agent-load rows")
+    log: bool = Field(default=False, description="print the solver's log")
+
+
+class MilpSolver(Solver):
+    """A backend of this module's MILP: the model is built from the best known start
+    (:func:`starting_point`); a subclass solves it when there is something to solve."""
+
+    Options = MilpOptions
+    options: MilpOptions
+
+    def _solve(
+        self, problem: SchedulingProblem, warm_start: Schedule | None, time_limit_s: float
+    ) -> Schedule:
+        deadline = time.perf_counter() + time_limit_s
+        start = starting_point(problem, warm_start, self.options.hint)
+        model = build_milp(problem, start.horizon, self.options.redundant)
+        known = start.incumbent
+        if model.infeasible is not None or (
+            known is not None and (known.makespan or 0) <= model.lower
+        ):  # no schedule exists, or the start already meets the lower bound
+            return milp_result(model, start, None, None, model.infeasible is not None, self.name)
+        return self._solve_model(model, start, deadline)
+
+    def _solve_model(self, model: MilpModel, start: Start, deadline: float) -> Schedule:
+        """The schedule of ``model`` from ``start`` (:func:`milp_result`), the solve ending
+        by ``deadline`` (a ``time.perf_counter`` reading; see :func:`seconds_left`)."""
+        raise NotImplementedError
+
+
+def seconds_left(deadline: float) -> float:
+    """The time limit a solve that must end by ``deadline`` gets now (at least 0.01 s)."""
+    return max(_MIN_TIME_S, deadline - time.perf_counter())
 
 
 def describe(model: MilpModel) -> Mapping[str, Any]:

@@ -21,7 +21,6 @@ import importlib.util
 import io
 import logging
 import math
-import time
 from functools import cache
 from typing import Any
 
@@ -30,44 +29,34 @@ from pydantic import Field
 
 from hindsched.core.errors import SolverUnavailableError
 from hindsched.core.schedule import Schedule
-from hindsched.core.scheduling import SchedulingProblem
-from hindsched.core.solver import Solver, SolverOptions
 from hindsched.solvers.milp import (
     FAMILIES,
     MilpModel,
-    build_milp,
+    MilpOptions,
+    MilpSolver,
+    Start,
     milp_result,
-    starting_point,
+    seconds_left,
 )
 
 __all__ = ["PyomoOptions", "PyomoSolver", "pyomo_model"]
 
-_MIN_TIME_S = 0.01
 _HIGHS_NAMES = ("highs", "appsi_highs")
 
 
-class PyomoOptions(SolverOptions):
+class PyomoOptions(MilpOptions):
     """Options of the Pyomo MILP solver."""
 
     solver_name: str = Field(
         default="highs", min_length=1, description="the Pyomo solver (any installed MILP solver)"
     )
     threads: int = Field(default=1, ge=1, description="solver threads (current interface)")
-    mip_gap: float = Field(
-        default=0.0, ge=0, description="stop at this relative gap (0: prove optimality)"
-    )
-    hint: bool = Field(
-        default=True,
-        description="start from a dispatching-rule schedule; its makespan also sets the big-Ms",
-    )
-    redundant: bool = Field(default=True, description="add the redundant agent-load rows")
-    log: bool = Field(default=False, description="print the solver's log")
     solver_options: dict[str, Any] = Field(
         default_factory=dict, description="options passed to the solver, by its own names"
     )
 
 
-class PyomoSolver(Solver):
+class PyomoSolver(MilpSolver):
     """The linearised flexible-job-shop MILP as a Pyomo model, for any Pyomo MILP solver."""
 
     name = "pyomo"
@@ -83,23 +72,14 @@ class PyomoSolver(Solver):
     def available(cls) -> bool:
         return importlib.util.find_spec("pyomo") is not None
 
-    def _solve(
-        self, problem: SchedulingProblem, warm_start: Schedule | None, time_limit_s: float
-    ) -> Schedule:
-        began = time.perf_counter()
-        start = starting_point(problem, warm_start, self.options.hint)
-        model = build_milp(problem, start.horizon, self.options.redundant)
-        known = start.incumbent
-        if model.infeasible is not None or (
-            known is not None and (known.makespan or 0) <= model.lower
-        ):
-            return milp_result(model, start, None, None, model.infeasible is not None, self.name)
+    def _solve_model(self, model: MilpModel, start: Start, deadline: float) -> Schedule:
         m, variables = pyomo_model(model)
+        known = start.incumbent
         initial = model.column_values(known) if known is not None else None
         if initial is not None:
             for var, v in zip(variables, initial, strict=True):
                 var.set_value(round(v) if var.is_integer() else float(v), skip_validation=True)
-        seconds = max(_MIN_TIME_S, time_limit_s - (time.perf_counter() - began))
+        seconds = seconds_left(deadline)
         solver, current = _open(self.options.solver_name)
         if current:
             outcome = self._current(solver, m, seconds, initial is not None)

@@ -37,14 +37,11 @@ them to a second robot too (1-2 agents per task, Sec. VII-A).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable
 from typing import Annotated, Any, ClassVar
 
 from hindsched import (
-    FAILURE,
-    SUCCESS,
     Agent,
-    Attempt,
     Domain,
     Leaf,
     Outcome,
@@ -58,6 +55,7 @@ from hindsched import (
     TemplateOptions,
     build_template,
     evaluation_scenarios,
+    failure_end,
     hookimpl,
     human_duration,
     pick_positions,
@@ -73,7 +71,6 @@ __all__ = ["ImagingDomain", "ImagingOptions", "register_domains"]
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 INSERTION, SCAN, IMAGE, RETRY = "insertion", "scan", "imaging", "retry"
-_CACHE_SIZE = 4096
 
 
 class ImagingOptions(TemplateOptions):
@@ -146,13 +143,6 @@ class ImagingDomain(Domain):
     Options: ClassVar[type[PluginOptions]] = ImagingOptions
     options: ImagingOptions
 
-    def __init__(self, options: PluginOptions | Mapping[str, Any] | None = None) -> None:
-        super().__init__(options)
-        self._contingencies: dict[tuple[Problem, str, str, bool], Problem] = {}
-
-    def __getstate__(self) -> dict[str, object]:
-        return {**self.__dict__, "_contingencies": {}}
-
     # -- instances ----------------------------------------------------------------------------
     def generate(self, seed: int | None = None) -> Problem:
         """A problem for these options; ``seed`` overrides the options' seed."""
@@ -203,20 +193,7 @@ class ImagingDomain(Domain):
     # -- T(s_tau, a, s'_tau) ------------------------------------------------------------------
     def failure_duration(self, duration: int) -> int:
         """When a failed insertion ends: ``failure_fraction`` of it, at least 1."""
-        if duration <= 0:
-            return duration
-        return min(duration, max(1, round_half_up(self.options.failure_fraction * duration)))
-
-    def outcomes(self, state: State, task: str, agent: str) -> tuple[Outcome, ...]:
-        """Success, or a failure (detected at ``failure_fraction``) with the agent's odds."""
-        t = state.problem.task(task)
-        d = t.durations[agent]
-        p = t.failure_prob(agent)
-        if p <= 0.0:
-            return (Outcome(SUCCESS, 1.0, d),)
-        if p >= 1.0:
-            return (Outcome(FAILURE, 1.0, self.failure_duration(d)),)
-        return (Outcome(SUCCESS, 1.0 - p, d), Outcome(FAILURE, p, self.failure_duration(d)))
+        return failure_end(duration, self.options.failure_fraction)
 
     # -- F(tau, T, HTN) -----------------------------------------------------------------------
     def contingency(self, state: State, task: str, agent: str, outcome: Outcome) -> Problem:
@@ -226,32 +203,17 @@ class ImagingDomain(Domain):
             return state.problem
         return self._contingent(state.problem, task, agent, happened=True)
 
-    def anticipate(self, state: State, failing: Iterable[Attempt]) -> Problem:
-        """The images and retries ``failing`` attempts will need (mitigation, eq. 13), each
+    def foreseen(self, state: State, task: str, agent: str, outcome: Outcome) -> Problem:
+        """The image and retry a failing insertion will need (mitigation, eq. 13), the
         robot down from its failing attempt's end until its image is taken."""
-        current = state
-        for task, agent in sorted(failing):
-            problem = current.problem
-            if (
-                task not in problem.task_index
-                or current.is_done(task)
-                or f"{task}/image" in problem.task_index
-            ):
-                continue
-            if self.planned_outcome(current, task, agent, frozenset({(task, agent)})).nominal:
-                continue
-            current = current.with_problem(self._contingent(problem, task, agent, happened=False))
-        return current.problem
+        if f"{task}/image" in state.problem.task_index:
+            return state.problem
+        return self._contingent(state.problem, task, agent, happened=False)
 
     def _contingent(self, problem: Problem, task: str, agent: str, happened: bool) -> Problem:
-        key = (problem, task, agent, happened)
-        cached = self._contingencies.get(key)
-        if cached is None:
-            cached = self._build(problem, task, agent, happened)
-            if len(self._contingencies) >= _CACHE_SIZE:
-                self._contingencies.clear()
-            self._contingencies[key] = cached
-        return cached
+        return self.cached_problem(
+            (problem, task, agent, happened), lambda: self._build(problem, task, agent, happened)
+        )
 
     def _build(self, problem: Problem, task: str, agent: str, happened: bool) -> Problem:
         image_id = f"{task}/image"
