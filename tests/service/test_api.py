@@ -14,6 +14,7 @@ from service_helpers import (
     check_planned,
     executed,
     plugin,
+    write_config,
 )
 
 from hindsched.core.domain import Domain, Scenario
@@ -31,9 +32,15 @@ HO = {"name": "ho", "exploration_calls": 2, "exploitation_calls": 4}
 
 
 @pytest.fixture
-def client(app):
-    """A test client of a fresh app (lifespan run)."""
-    with TestClient(app) as c:
+def config(tmp_path):
+    """The served run config (the example cell, a small ``ho``)."""
+    return write_config(tmp_path)
+
+
+@pytest.fixture
+def client(tmp_path, config):
+    """A test client of a fresh app (lifespan run) on ``tmp_path/cells.sqlite``."""
+    with TestClient(create_app(config, tmp_path / "cells.sqlite")) as c:
         yield c
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import shutil
 
 import pytest
-from service_helpers import Server
+from service_helpers import Server, write_config
 
 pytest.importorskip("selenium", reason="selenium is not installed (pip install '.[test]')")
 
@@ -43,6 +43,12 @@ def browser(tmp_path):
         yield driver
     finally:
         driver.quit()
+
+
+@pytest.fixture
+def config(tmp_path):
+    """The served run config (the example cell, a small ``ho``)."""
+    return write_config(tmp_path)
 
 
 def bars(browser) -> dict[str, tuple[str, str]]:

@@ -10,11 +10,17 @@ import time
 
 import pytest
 from fastapi.testclient import TestClient
-from service_helpers import check_first_answer
+from service_helpers import check_first_answer, write_config
 
+from hindsched.service import create_app
 from hindsched.service.budget import MIN_SEARCH_S, Lateness
 from hindsched.service.cells import Cells
 from hindsched.service.client import Client, ServiceError, TransportError, create_cell
+
+
+@pytest.fixture
+def app(tmp_path):
+    return create_app(write_config(tmp_path), tmp_path / "cells.sqlite")
 
 
 def _slow_bookkeeping(monkeypatch, seconds: float) -> None:

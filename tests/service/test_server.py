@@ -6,13 +6,26 @@ import subprocess
 import sys
 import threading
 
+import pytest
 from fastapi.testclient import TestClient
-from service_helpers import CELL, Driver, Server, assert_same_decision
+from service_helpers import (
+    CELL,
+    Driver,
+    Server,
+    assert_same_decision,
+    write_config,
+)
 
 from hindsched.core.domain import Domain
 from hindsched.core.problem_file import read_problem
 from hindsched.service import create_app
 from hindsched.service.process import serve_env
+
+
+@pytest.fixture
+def config(tmp_path):
+    """The served run config (the example cell, a small ``ho``)."""
+    return write_config(tmp_path)
 
 
 def test_after_kill_9_every_cell_is_back_and_decides_as_without_the_crash(tmp_path, config):
