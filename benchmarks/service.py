@@ -92,6 +92,21 @@ def _requests(run: int, ctl: CellDriver) -> list[dict[str, Any]]:
     return out
 
 
+def _print_overruns(requests: list[dict[str, Any]], budget: float) -> None:
+    """One line per warm request over its budget: where its time went."""
+    for r in requests:
+        if r["k"] == 0 or r["latency_s"] <= budget:
+            continue
+        outside = r["latency_s"] - (r["before_search_s"] or 0) - r["wall_time_s"]
+        print(
+            f"  over: run {r['run']} decision {r['k']}: {r['latency_s']:.3f} s = before search "
+            f"{r['before_search_s']:.3f} + search {r['wall_time_s']:.3f} (of "
+            f"{r['search_budget_s']:.3f}) + reply and transport {outside:.3f}; "
+            f"{r['iterations']} iterations{', after a failure' if r['after_fail'] else ''}",
+            flush=True,
+        )
+
+
 def replay_rate(
     server: ServerProcess, body: dict, runs: list[list[dict]], clients: int
 ) -> tuple[float, float]:
@@ -242,6 +257,7 @@ def main(argv: list[str] | None = None) -> int:
         results["sizes"][str(len(problem.tasks))] = row
         results.setdefault("requests", {})[str(len(problem.tasks))] = requests
         print(json.dumps(row), flush=True)
+        _print_overruns(requests, args.budget)
     results["load_after"] = os.getloadavg()
     if args.output:
         Path(args.output).parent.mkdir(parents=True, exist_ok=True)
