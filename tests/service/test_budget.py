@@ -78,6 +78,31 @@ def test_a_static_hedge_cells_first_decision_trains_within_the_budget(app, monke
         check_first_answer(c, cell, nxt)
 
 
+def test_garbage_collection_waits_for_a_budgeted_searchs_reply(app, monkeypatch):
+    """No automatic collection inside a budgeted search (a full one took up to 0.4 s);
+    it runs again once the reply is out. Without a budget nothing changes."""
+    import gc
+
+    from hindsched.searches.ho import HindsightOptimization
+
+    during: list[bool] = []
+    decide = HindsightOptimization.decide
+
+    def spy(self, state, domain, solver):
+        during.append(gc.isenabled())
+        return decide(self, state, domain, solver)
+
+    monkeypatch.setattr(HindsightOptimization, "decide", spy)
+    assert gc.isenabled()
+    with TestClient(app) as c:
+        budgeted, free = create_cell(c), create_cell(c)
+        c.get(f"/cells/{budgeted}/next", params={"budget_s": 1.0})
+        assert gc.isenabled()  # the test client has run the reply's background work
+        c.get(f"/cells/{free}/next")
+    assert during == [False, True]
+    assert gc.isenabled()
+
+
 def test_without_a_budget_the_search_has_none(app):
     with TestClient(app) as c:
         cell = create_cell(c)

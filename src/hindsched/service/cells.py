@@ -13,10 +13,18 @@ deterministic; a decision under a wall-clock ``budget_s`` is not, and only its
 stored answer is exact.) Cells are loaded from the store
 lazily, on their first request, so a restart answers at once however many cells
 there are.
+
+While a search decides under a budget, the interpreter's automatic garbage collection
+is held off, and it is let run again after the reply (with the snapshot, or at the
+latest when the next request begins, whose budget then pays for it): a full collection
+of a served process's heap took 0.14-0.4 s, inside warm 52-task searches of 0.25 s
+(docs/sections/service.md).
 """
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import logging
 import pickle
 import threading
@@ -147,6 +155,38 @@ def _search_budget(record: dict[str, Any]) -> float | None:
     return record["search_budget_s"] if "search_budget_s" in record else record["budget_s"]
 
 
+class _Collection:
+    """Automatic garbage collection held off while budgeted searches run (thread-safe);
+    :meth:`resume` lets it run again once none does. It only ever re-enables what it
+    disabled itself."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._searching = 0
+        self._paused = False
+
+    @contextmanager
+    def held(self) -> Iterator[None]:
+        """No automatic collection inside this block (a budgeted search)."""
+        with self._lock:
+            self._searching += 1
+            if not self._paused and gc.isenabled():
+                gc.disable()
+                self._paused = True
+        try:
+            yield
+        finally:
+            with self._lock:
+                self._searching -= 1
+
+    def resume(self) -> None:
+        """Automatic collection back on, unless a budgeted search is running."""
+        with self._lock:
+            if self._paused and self._searching == 0:
+                gc.enable()
+                self._paused = False
+
+
 class Cells:
     """Every cell of the service, created or loaded from the store on demand."""
 
@@ -154,6 +194,7 @@ class Cells:
         self.config = config
         self.store = store
         self.lateness = Lateness()
+        self.collection = _Collection()
         self._cells: dict[int, Cell] = {}
         self._lock = threading.Lock()
 
@@ -308,6 +349,7 @@ class Cells:
         allowance for the work after it (:mod:`hindsched.service.budget`). The search's
         snapshot is owed until :meth:`flush_snapshot` (after the reply) or the next decision."""
         arrived = time.perf_counter() if arrived is None else arrived
+        self.collection.resume()  # if the last reply's background work did not run
         cell = self.get(cell_id)
         with cell.plan_lock:
             with cell.lock:
@@ -323,7 +365,8 @@ class Cells:
             spent = time.perf_counter() - arrived
             if budget_s is not None and _budgeted(cell.search):
                 given = self.lateness.search_budget(budget_s, spent)
-            with _budget(cell.search, given):
+            held = self.collection.held() if given is not None else contextlib.nullcontext()
+            with held, _budget(cell.search, given):
                 decision = cell.search.decide(state, cell.domain, cell.solver)
             ended = time.perf_counter()
             record = decision_record(decision, state, seq, budget_s, given, spent)
@@ -338,10 +381,12 @@ class Cells:
         self.lateness.observe(search_end, sent)
 
     def flush_snapshot(self, cell_id: int) -> None:
-        """Store the snapshot a decision of the cell still owes (a background task)."""
+        """Store the snapshot a decision of the cell still owes, and let garbage collection
+        run again (a background task, after the reply)."""
         cell = self.get(cell_id)
         with cell.plan_lock:
             self._flush(cell)
+        self.collection.resume()
 
     def _flush(self, cell: Cell) -> None:
         seq = cell.owed_snapshot
