@@ -119,7 +119,6 @@ def test_every_search_with_a_tiny_budget_answers_a_valid_action(name, options):
     assert d.stats["budget_s"] == 1e-3
 
 
-
 def test_ho_reserves_the_overheads_of_earlier_decisions_from_its_first_iteration(monkeypatch):
     """A decision's first iteration reserves the overheads measured in earlier decisions
     (model building and integration beyond a call's limit), not only what its own
