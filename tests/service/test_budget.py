@@ -10,12 +10,8 @@ import time
 
 import pytest
 from fastapi.testclient import TestClient
-from service_helpers import CELL, check_planned, write_config
+from service_helpers import check_first_answer, write_config
 
-from hindsched.core.domain import Domain
-from hindsched.core.dynamics import check_action, make_action
-from hindsched.core.problem_file import read_problem
-from hindsched.core.state import State
 from hindsched.service import create_app
 from hindsched.service.budget import MIN_SEARCH_S, Lateness
 from hindsched.service.cells import Cells
@@ -64,11 +60,47 @@ def test_a_request_spent_before_its_search_still_gets_a_valid_action(app, monkey
         _slow_bookkeeping(monkeypatch, 0.3)
         nxt = c.get(f"/cells/{cell}/next", params={"budget_s": 0.1}).json()
         assert nxt["search_budget_s"] == MIN_SEARCH_S
-        state = State.initial(read_problem(CELL))
-        pairs = [(a["task"], a["agent"]) for a in nxt["assignments"]]
-        check_action(state, make_action(pairs))
-        schedule = c.get(f"/cells/{cell}/schedule").json()
-        assert check_planned(schedule, state, Domain()) == []
+        check_first_answer(c, cell, nxt)
+
+
+def test_a_static_hedge_cells_first_decision_trains_within_the_budget(app, monkeypatch):
+    from hindsched.searches import hedge
+
+    hedge._CHOSEN.clear()
+    readings = iter(range(10**6))  # each reading of the training's clock a second later
+    monkeypatch.setattr(hedge, "_clock", lambda: float(next(readings)))
+    with TestClient(app) as c:
+        cell = create_cell(c, {"search": {"name": "static-hedge", "training_scenarios": 3}})
+        nxt = c.get(f"/cells/{cell}/next", params={"budget_s": 1.0}).json()
+        stats = nxt["stats"]
+        assert stats["trained"] and stats["training_cut"] and stats["hedge"] == []
+        assert stats["budget_s"] == nxt["search_budget_s"]
+        check_first_answer(c, cell, nxt)
+
+
+def test_garbage_collection_waits_for_a_budgeted_searchs_reply(app, monkeypatch):
+    """No automatic collection inside a budgeted search (a full one took up to 0.4 s);
+    it runs again once the reply is out. Without a budget nothing changes."""
+    import gc
+
+    from hindsched.searches.ho import HindsightOptimization
+
+    during: list[bool] = []
+    decide = HindsightOptimization.decide
+
+    def spy(self, state, domain, solver):
+        during.append(gc.isenabled())
+        return decide(self, state, domain, solver)
+
+    monkeypatch.setattr(HindsightOptimization, "decide", spy)
+    assert gc.isenabled()
+    with TestClient(app) as c:
+        budgeted, free = create_cell(c), create_cell(c)
+        c.get(f"/cells/{budgeted}/next", params={"budget_s": 1.0})
+        assert gc.isenabled()  # the test client has run the reply's background work
+        c.get(f"/cells/{free}/next")
+    assert during == [False, True]
+    assert gc.isenabled()
 
 
 def test_without_a_budget_the_search_has_none(app):
