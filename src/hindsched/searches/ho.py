@@ -23,6 +23,13 @@ default; with ``unexplored: ignore``, ``reuse_tree: false``, ``min_path_prob: 0`
 without estimates every outcome weighs 1, so the leaf priority is the path
 probability whatever ``leaf_priority`` says).
 
+Budgets are per decision, as in the paper: a decision makes its own calls whatever
+the subtree it inherits with ``reuse_tree`` holds. ``reuse_budget: true`` (not the
+paper's accounting; issue 13) counts the trajectories of each mechanism that already
+went through the reused root against the decision's budgets, topping them up as MCTS
+with tree reuse does: a decision whose state the previous one explored well makes
+few calls or none (stats ``inherited``).
+
 With ``value: scenarios`` the root decision is made on a common footing instead: the same
 three mechanisms make candidate root plans — the optimistic plan (eq. 12 from
 the root), and per failure set the sampled scenarios reveal, a mitigation plan
@@ -111,6 +118,12 @@ class HOOptions(PluginOptions):
     )
     reuse_tree: bool = Field(
         default=True, description="keep the subtree of the state reached at the next decision"
+    )
+    reuse_budget: bool = Field(
+        default=False,
+        description="with reuse_tree, count the trajectories a reused subtree already holds "
+        "against the decision's call budgets (topped up, as MCTS with tree reuse; not the "
+        "paper's per-decision budget)",
     )
     switch_margin: float = Field(
         default=0.0,
@@ -219,6 +232,8 @@ class HindsightOptimization(Search):
         calls0, hits0 = planner.calls, planner.hits
         tree = self._tree_for(state, domain)
         run = _Run(self.options, tree, planner, began)
+        if self.options.reuse_budget:
+            run.inherited = tree.inherited()
         # overheads measured in the last decisions (a snapshot of an older version has none):
         # a warm decision's first iteration reserves them as later iterations do
         recent: deque[tuple[float, float]] = getattr(self, "_overheads", None) or deque(
@@ -266,6 +281,8 @@ class HindsightOptimization(Search):
             "used_s": time.perf_counter() - began,
             "unexplored": tree.unexplored() if run.out_of_time() else 0,
         }
+        if self.options.reuse_budget:
+            stats["inherited"] = run.inherited
         return Decision(best.action, best.cost, stats, time.perf_counter() - began)
 
     def _decide_on_scenarios(self, state: State, domain: Domain, solver: Solver) -> Decision:
@@ -390,6 +407,9 @@ class _Run:
         self.seen_root_overhead_s = 0.0
         self.stopped = False  # an iteration was not started: no time left for its calls
         self._limit: float | None = None  # the time limit of the calls under way
+        # with reuse_budget: trajectories of each mechanism the reused subtree already holds,
+        # counted against this decision's budgets
+        self.inherited: dict[str, int] = {}
         self.counts = {
             "iterations": 0,
             "recovery": 0,
@@ -416,15 +436,20 @@ class _Run:
         need = self._rounds(calls) * (_MIN_CALL_S + self.overhead_s)
         return self.deadline - time.perf_counter() >= need
 
+    def spent(self, kind: str) -> int:
+        """Calls of ``kind`` counted against this decision's budget: its own, and with
+        ``reuse_budget`` the trajectories of that mechanism its reused subtree holds."""
+        return self.counts[kind] + self.inherited.get(kind, 0)
+
     def explore(self) -> None:
         """Exploration stage: all three mechanisms per selected contingency state."""
-        o, c = self.o, self.counts
+        o = self.o
         wants_m = o.mitigation and o.exploration_calls > 0
         wants_p = o.prevention and o.exploration_calls > 0
         while not self.out_of_time():
-            m_left = wants_m and c["mitigation"] < o.exploration_calls
-            p_left = wants_p and c["prevention"] < o.exploration_calls
-            if not (m_left or p_left) or c["recovery"] >= o.exploitation_calls:
+            m_left = wants_m and self.spent("mitigation") < o.exploration_calls
+            p_left = wants_p and self.spent("prevention") < o.exploration_calls
+            if not (m_left or p_left) or self.spent("recovery") >= o.exploitation_calls:
                 return
             node = self.tree.select(o.ucb_c, o.ucb_relative)
             if node is None:
@@ -435,7 +460,7 @@ class _Run:
         """Exploitation stage: recovery only, until its budget is spent."""
         if not self.o.recovery:
             return
-        while self.counts["recovery"] < self.o.exploitation_calls and not self.out_of_time():
+        while self.spent("recovery") < self.o.exploitation_calls and not self.out_of_time():
             node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
             if node is None:
                 return
@@ -535,7 +560,7 @@ class _Run:
             if kind == "recovery":
                 self.tree.mark_dead(start)
             return
-        merged = self.tree.integrate(start, plan.trajectory, plan.schedule)
+        merged = self.tree.integrate(start, plan.trajectory, plan.schedule, kind)
         c = self.counts
         c["trajectories"] += 1
         c["merged"] += merged.merged

@@ -30,6 +30,7 @@ class StateNode:
 
     __slots__ = (
         "best_leaf",
+        "calls",
         "children",
         "cost",
         "dead",
@@ -62,6 +63,7 @@ class StateNode:
         self.best_leaf: StateNode | None = None
         self.raw_estimate: float | None = None
         self.weight = 1.0  # how much this outcome moves its action's value (leaf priority)
+        self.calls: dict[str, int] | None = None  # trajectories through it, by mechanism
 
     @property
     def priority(self) -> float:
@@ -161,6 +163,11 @@ class PolicyTree:
         tree._refresh(node)
         return tree
 
+    def inherited(self) -> dict[str, int]:
+        """Trajectories through the root, by mechanism, integrated before it became the root
+        (a reused subtree; at a fresh root nothing)."""
+        return dict(self.root.calls or {})
+
     def _refresh(self, node: StateNode) -> None:
         """Recompute the best leaves of a subtree (after the floor moved), children first."""
         order: list[StateNode] = []
@@ -176,10 +183,12 @@ class PolicyTree:
             _update_state(n, self.backup_rule)
 
     def integrate(
-        self, start: StateNode, trajectory: Trajectory, schedule: Schedule
+        self, start: StateNode, trajectory: Trajectory, schedule: Schedule, kind: str | None = None
     ) -> Integration:
         """Merge a trajectory that begins at ``start``'s state into the tree (shared prefixes
-        are followed, new pairs expanded) and back the goal's cost up to the root."""
+        are followed, new pairs expanded) and back the goal's cost up to the root. With
+        ``kind`` (the mechanism that made it), every state node it went through counts it
+        in ``calls`` (what a reused subtree already cost: :attr:`PolicyTree.inherited`)."""
         node = start
         visited: list[StateNode | ActionNode] = [node]
         new = shared = 0
@@ -203,6 +212,10 @@ class PolicyTree:
             up = up.parent.parent
         for n in visited:
             n.visits += 1
+            if kind is not None and isinstance(n, StateNode):
+                if n.calls is None:
+                    n.calls = {}
+                n.calls[kind] = n.calls.get(kind, 0) + 1
         if node.cost is None:
             node.cost = float(node.state.time)
         self.backup(node)
