@@ -12,6 +12,7 @@ is asserted.
     python benchmarks/decisions.py configs/paper/table3-100.yaml --case 100 --method ho \\
         --run 0 --output out/ho-100-run0.jsonl --profile out/ho-100-run0.prof
     python benchmarks/decisions.py --report out/*.jsonl
+    python benchmarks/decisions.py --aggregate out/ho-100-run*.jsonl
 """
 
 from __future__ import annotations
@@ -168,6 +169,39 @@ def report(paths: list[str]) -> None:
         )
 
 
+def aggregate(paths: list[str]) -> None:
+    """Over all the files (one run each, of one method): runs finished, decisions, median /
+    p95 / max seconds per decision (wall clock and CPU), calls per decision, and the mean
+    makespan of the finished runs with its standard error (issue 13's table)."""
+    decisions: list[dict[str, Any]] = []
+    makespans: list[float] = []
+    for p in paths:
+        rows = [json.loads(line) for line in Path(p).read_text(encoding="utf-8").splitlines()]
+        decisions += [r for r in rows if "decision" in r]
+        end = next((r["end"] for r in rows if "end" in r), {})
+        if "makespan" in end:
+            makespans.append(end["makespan"])
+    if not decisions:
+        raise HindschedError("no decisions in the files")
+    out: dict[str, Any] = {"files": len(paths), "runs_finished": len(makespans)}
+    out["decisions"] = len(decisions)
+    for key in ("wall_s", "cpu_s"):
+        xs = [r[key] for r in decisions]
+        out[key] = {
+            "median": round(statistics.median(xs), 3),
+            "p95": round(_pct(xs, 0.95), 3),
+            "max": round(max(xs), 3),
+        }
+    calls = [r["stats"].get("solver_calls", 0) for r in decisions]
+    out["calls_per_decision"] = round(statistics.fmean(calls), 2)
+    if makespans:
+        out["makespan_mean"] = round(statistics.fmean(makespans), 2)
+        if len(makespans) > 1:
+            out["makespan_se"] = round(statistics.stdev(makespans) / len(makespans) ** 0.5, 2)
+        out["makespans"] = makespans
+    print(json.dumps(out))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("config", nargs="?")
@@ -179,10 +213,16 @@ def main() -> None:
     parser.add_argument("--profile")
     parser.add_argument("--commit", help="the code's commit, when not run from a git clone")
     parser.add_argument("--report", nargs="+", help="summarise decision files")
+    parser.add_argument(
+        "--aggregate", nargs="+", help="one summary over decision files (runs of one method)"
+    )
     args = parser.parse_args()
     try:
         if args.report:
             report(args.report)
+            return
+        if args.aggregate:
+            aggregate(args.aggregate)
             return
         if not (args.config and args.case and args.method and args.output):
             raise HindschedError("give CONFIG --case --method --output (or --report FILES)")
