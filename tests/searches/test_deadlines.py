@@ -14,7 +14,7 @@ from hindsched.core.scheduling import determinize
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
 from hindsched.searches.ho import HindsightOptimization
-from hindsched.searches.planner import Planner
+from hindsched.searches.planner import Planner, Request, time_share
 from hindsched.solvers.cpsat import CpSatSolver
 from hindsched.solvers.dispatch import DispatchSolver
 
@@ -119,7 +119,6 @@ def test_every_search_with_a_tiny_budget_answers_a_valid_action(name, options):
     assert d.stats["budget_s"] == 1e-3
 
 
-
 def test_ho_reserves_the_overheads_of_earlier_decisions_from_its_first_iteration(monkeypatch):
     """A decision's first iteration reserves the overheads measured in earlier decisions
     (model building and integration beyond a call's limit), not only what its own
@@ -152,3 +151,34 @@ def test_ho_without_a_budget_measures_no_overheads():
     ho = HindsightOptimization(HO)
     ho.decide(state, domain, _cpsat())
     assert not getattr(ho, "_overheads", None)
+
+
+def test_calls_under_a_deadline_share_the_time_left_by_rounds_of_workers():
+    import time
+
+    far = time.perf_counter() + 10.0
+    share = time_share(far, calls=4, workers=2, reserve_s=2.0)
+    assert 3.0 < share <= 4.0  # (10 - 2) / 2 rounds, less the moments since
+    assert time_share(far, calls=4, workers=2, own_limit_s=1.0) == 1.0  # never above its own
+    assert time_share(time.perf_counter() - 1.0, calls=3, min_limit_s=0.05) == 0.05
+
+
+def test_the_planner_cuts_its_calls_to_the_deadline_and_falls_back_to_the_dispatching_rule():
+    import time
+
+    domain, state = _cell()
+    solver = _NothingWhenCut()
+    cut = Planner(domain, solver)
+    assert cut.plan_many([Request(state)], time.perf_counter() + 0.5)[0] is None
+    assert solver.limits[-1] < 0.5 and cut.last_limit_s == solver.limits[-1]
+    assert cut.fallbacks == 0
+    rescued = Planner(domain, solver)
+    plan = rescued.plan_many([Request(state)], time.perf_counter() + 0.5, fallback=True)[0]
+    dispatch = Planner(domain, DispatchSolver()).plan(state)
+    assert rescued.fallbacks == 1 and plan is not None and dispatch is not None
+    assert plan.schedule.assignments == dispatch.schedule.assignments
+    assert check_schedule(determinize(state, domain), plan.schedule.shifted(-state.time)) == []
+    # without a deadline: the solver's own limit, and a plan of its own
+    free = Planner(domain, solver)
+    assert free.plan_many([Request(state)], fallback=True)[0] is not None
+    assert solver.limits[-1] == 30 and free.fallbacks == 0

@@ -530,30 +530,17 @@ class _Run:
         if self.deadline is None:
             return self.planner.plan_many(requests)
         first = not self.tree.root.explored
-        limit = self.planner.time_limit_s
-        rounds = max(1, self._rounds(len(requests)))
-        left = self.deadline - time.perf_counter()
         if first:
-            share = max(0.01, left - max(left * _FIRST_RESERVE, self.root_overhead_s))
+            left = self.deadline - time.perf_counter()
+            reserve, least = max(left * _FIRST_RESERVE, self.root_overhead_s), 0.01
         else:
-            share = max(_MIN_CALL_S, left / rounds - self.overhead_s)
-        self._limit = share if limit is None else min(limit, share)
-        self.planner.time_limit_s = self._limit
-        try:
-            plans = self.planner.plan_many(requests)
-        finally:
-            self.planner.time_limit_s = limit
-        if first and plans and plans[0] is None:
-            plans[0] = self._fallback(requests[0])
-        return plans
-
-    def _fallback(self, request: Request) -> Plan | None:
-        """The dispatching rule's plan for ``request``: the solver had none in the time."""
-        dispatch = Planner(self.planner.domain, get_plugin("solver", "dispatch")({}))
-        plan = dispatch.plan_many([request])[0]
-        if plan is not None:
+            reserve, least = self._rounds(len(requests)) * self.overhead_s, _MIN_CALL_S
+        fallbacks = self.planner.fallbacks
+        plans = self.planner.plan_many(requests, self.deadline, reserve, least, fallback=first)
+        self._limit = self.planner.last_limit_s
+        if self.planner.fallbacks > fallbacks:
             self.counts["fallback"] = 1
-        return plan
+        return plans
 
     def _integrate(self, kind: str, start: StateNode, plan: Plan | None) -> None:
         if plan is None:
@@ -621,23 +608,18 @@ class _Evaluation:
 
     def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
         """Plans for ``requests``; under a wall-clock budget, no call outlives it by much
-        (each solver call is limited to the time left)."""
+        (each solver call is limited to the time left, batch by batch of the workers)."""
         if self.deadline is None:
             return self.planner.plan_many(requests)
-        limit = self.planner.time_limit_s
         plans: list[Plan | None] = []
         size = max(1, self.o.workers)
-        try:
-            for i in range(0, len(requests), size):
-                left = self.deadline - time.perf_counter()
-                if i > 0 and left <= 0:  # out of time: what is left is not planned
-                    plans += [None] * (len(requests) - i)
-                    break
-                left = max(0.05, left)
-                self.planner.time_limit_s = left if limit is None else min(limit, left)
-                plans += self.planner.plan_many(requests[i : i + size])
-        finally:
-            self.planner.time_limit_s = limit
+        for i in range(0, len(requests), size):
+            if i > 0 and self.deadline - time.perf_counter() <= 0:
+                plans += [None] * (len(requests) - i)  # out of time: the rest is not planned
+                break
+            batch = requests[i : i + size]
+            # each call of the batch gets the whole time left (one round on the workers)
+            plans += self.planner.plan_many(batch, self.deadline, min_limit_s=_MIN_CALL_S)
         return plans
 
     def _solve(self, requests: list[Request], kind: str) -> list[Plan | None]:

@@ -37,7 +37,6 @@ from hindsched.core.domain import Domain
 from hindsched.core.dynamics import Action, apply_action, make_action, transitions
 from hindsched.core.errors import InvalidActionError
 from hindsched.core.options import PluginOptions
-from hindsched.core.plugins import get_plugin
 from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
@@ -144,9 +143,8 @@ class Lookahead(Search):
     ) -> dict[Action, Plan]:
         """First actions of the optimistic plan, of plans forbidding one of its moves, and
         of delays of its risky attempts (each with the plan that warm-starts its rollouts)."""
-        base = _within(planner, deadline, [Request(state)])[0]
-        if base is None and deadline is not None:  # nothing in time: the dispatching rule's
-            base = Planner(planner.domain, get_plugin("solver", "dispatch")({})).plan(state)
+        # nothing in time: the dispatching rule's plan
+        base = planner.plan_many([Request(state)], deadline, fallback=True)[0]
         if base is None:
             return {}
         first = base.trajectory.actions[0] if base.trajectory.steps else ()
@@ -156,7 +154,7 @@ class Lookahead(Search):
         ]
         if _late(deadline):
             requests = []
-        for plan in _within(planner, deadline, requests):
+        for plan in planner.plan_many(requests, deadline):
             if len(found) >= self.options.max_candidates:
                 break
             if plan is not None and plan.trajectory.steps:
@@ -186,8 +184,8 @@ class Lookahead(Search):
         if not started.running or _late(deadline):
             return float(plan.makespan)
         outcomes = transitions(started, planner.domain)[: self.options.max_outcomes]
-        rollouts = _within(
-            planner, deadline, [Request(tr.state, warm_start=plan.schedule) for tr in outcomes]
+        rollouts = planner.plan_many(
+            [Request(tr.state, warm_start=plan.schedule) for tr in outcomes], deadline
         )
         weight = total = 0.0
         for tr, rollout in zip(outcomes, rollouts, strict=True):
@@ -216,8 +214,8 @@ class Lookahead(Search):
                     branches.append(tr)
         branches.sort(key=lambda tr: -tr.probability)
         branches = branches[: self.options.rollout_contingencies]
-        plans = _within(
-            planner, deadline, [Request(tr.state, warm_start=rollout.schedule) for tr in branches]
+        plans = planner.plan_many(
+            [Request(tr.state, warm_start=rollout.schedule) for tr in branches], deadline
         )
         return math.fsum(
             tr.probability * max(0.0, p.makespan - rollout.makespan)
@@ -228,21 +226,6 @@ class Lookahead(Search):
 
 def _late(deadline: float | None) -> bool:
     return deadline is not None and time.perf_counter() > deadline
-
-
-def _within(planner: Planner, deadline: float | None, requests: list[Request]) -> list[Plan | None]:
-    """``planner.plan_many(requests)``, under a deadline with the calls sharing the time
-    left (they run one after another on each worker; 10 ms each at least)."""
-    if deadline is None or not requests:
-        return planner.plan_many(requests)
-    limit = planner.time_limit_s
-    rounds = -(-len(requests) // max(1, planner.pool.workers))
-    left = max(0.01, (deadline - time.perf_counter()) / rounds)
-    planner.time_limit_s = left if limit is None else min(limit, left)
-    try:
-        return planner.plan_many(requests)
-    finally:
-        planner.time_limit_s = limit
 
 
 def _risky(state: State, domain: Domain, task: str, agent: str) -> bool:

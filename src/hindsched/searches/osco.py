@@ -56,6 +56,7 @@ from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import Phase, State
+from hindsched.searches.planner import time_share
 from hindsched.solvers.dispatch import dispatch_schedule
 
 __all__ = ["Consensus", "Expectation", "OSCOOptions", "Regret"]
@@ -110,8 +111,8 @@ class _Solves:
         deadline = getattr(self, "deadline", None)  # (absent from older snapshots)
         if deadline is not None:  # limited to the time left (a cut result is not kept)
             own = limit if limit is not None else float(self.solver.options.time_limit_s)
-            left = max(0.01, deadline - time.perf_counter())
-            limit, cut = min(own, left), left < own
+            limit = time_share(deadline, 1, own_limit_s=own)
+            cut = limit < own
         schedule = self.solver.solve(problem, None, limit)
         if not cut:
             self._cache[problem] = schedule

@@ -4,14 +4,20 @@ Determinize the state (optionally knowing some attempts fail, or forbidding some
 solve the scheduling problem with the configured solver (warm-started from a
 given schedule), and replay the schedule into a state-action trajectory.
 Identical determinized problems are solved once.
+
+Under a decision's deadline (anytime searches, issue 13) a batch of calls shares the
+time left (:func:`time_share`, the one rule every search uses), and the dispatching
+rule's plan can stand in for a first call that found nothing in its time.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from hindsched.core.domain import Attempt, Domain
+from hindsched.core.plugins import get_plugin
 from hindsched.core.schedule import Schedule
 from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.solver import Solver
@@ -19,7 +25,24 @@ from hindsched.core.state import State
 from hindsched.core.trajectory import Trajectory, extract_trajectory
 from hindsched.searches.parallel import SolvePool
 
-__all__ = ["Plan", "Planner", "Request"]
+__all__ = ["Plan", "Planner", "Request", "time_share"]
+
+
+def time_share(
+    deadline: float,
+    calls: int,
+    workers: int = 1,
+    own_limit_s: float | None = None,
+    reserve_s: float = 0.0,
+    min_limit_s: float = 0.01,
+) -> float:
+    """The time limit of each of ``calls`` independent calls that must end by ``deadline``
+    (a ``time.perf_counter()`` time): they run one after another on each of ``workers``,
+    and share the time left less ``reserve_s``; ``min_limit_s`` at least, and never more
+    than the caller's own limit."""
+    rounds = max(1, -(-calls // max(1, workers)))
+    share = max(min_limit_s, (deadline - time.perf_counter() - reserve_s) / rounds)
+    return share if own_limit_s is None else min(own_limit_s, share)
 
 
 @dataclass(frozen=True)
@@ -65,6 +88,8 @@ class Planner:
         self.calls = 0
         self.hits = 0
         self.solve_time_s = 0.0
+        self.last_limit_s: float | None = None  # each call's limit in the last plan_many
+        self.fallbacks = 0  # plans the dispatching rule made (nothing from the solver in time)
 
     def clear(self) -> None:
         """Forget cached schedules and counters."""
@@ -85,9 +110,45 @@ class Planner:
             [Request(state, frozenset(failing), frozenset(forbidden), warm_start)]
         )[0]
 
-    def plan_many(self, requests: Sequence[Request]) -> list[Plan | None]:
+    def plan_many(
+        self,
+        requests: Sequence[Request],
+        deadline: float | None = None,
+        reserve_s: float = 0.0,
+        min_limit_s: float = 0.01,
+        fallback: bool = False,
+    ) -> list[Plan | None]:
         """Plans for several independent requests; uncached problems are solved by the
-        pool (in parallel when it has workers), results in request order."""
+        pool (in parallel when it has workers), results in request order.
+
+        Under ``deadline`` the calls share the time left less ``reserve_s``
+        (:func:`time_share`; the limit they got is ``last_limit_s``), so that the batch
+        ends by then but for its overheads; with ``fallback``, a first request the solver
+        has no plan for in that time gets the dispatching rule's plan (counted in
+        ``fallbacks``)."""
+        if deadline is None or not requests:
+            return self._plan_many(requests)
+        limit = self.time_limit_s
+        self.last_limit_s = time_share(
+            deadline, len(requests), self.pool.workers, limit, reserve_s, min_limit_s
+        )
+        self.time_limit_s = self.last_limit_s
+        try:
+            plans = self._plan_many(requests)
+        finally:
+            self.time_limit_s = limit
+        if fallback and plans[0] is None:
+            plans[0] = self.dispatch_plan(requests[0])
+            self.fallbacks += plans[0] is not None
+        return plans
+
+    def dispatch_plan(self, request: Request) -> Plan | None:
+        """The dispatching rule's plan for ``request`` (what stands in when the solver has
+        nothing in the time a decision leaves)."""
+        dispatch = Planner(self.domain, get_plugin("solver", "dispatch")({}))
+        return dispatch.plan_many([request])[0]
+
+    def _plan_many(self, requests: Sequence[Request]) -> list[Plan | None]:
         problems = [determinize(r.state, self.domain, r.failing, r.forbidden) for r in requests]
         jobs: dict[SchedulingProblem, tuple[Schedule | None, float | None]] = {}
         for r, problem in zip(requests, problems, strict=True):
