@@ -65,3 +65,11 @@ def test_the_topped_up_budget_counts_the_inherited_calls_and_the_default_does_no
     assert "inherited" not in full.stats
     assert full.stats["recovery"] == 8  # the paper's budget: every decision its own calls
     check_action(reached.state, full.action)
+
+
+def test_a_decision_reports_the_time_no_call_limit_covers():
+    domain, state = _cell()
+    ho = HindsightOptimization({**HO, "max_time_s": 0.5})
+    d = ho.decide(state, domain, _solver())
+    assert 0 <= d.stats["setup_s"] and 0 <= d.stats["tail_s"]
+    assert d.stats["setup_s"] + d.stats["tail_s"] <= d.stats["used_s"]

@@ -281,6 +281,7 @@ class HindsightOptimization(Search):
             "used_s": time.perf_counter() - began,
             "unexplored": tree.unexplored() if run.out_of_time() else 0,
         }
+        stats.update(run.phases())
         if self.options.reuse_budget:
             stats["inherited"] = run.inherited
         return Decision(best.action, best.cost, stats, time.perf_counter() - began)
@@ -401,6 +402,9 @@ class _Run:
         self.tree = tree
         self.planner = planner
         self.deadline = None if options.max_time_s is None else began + options.max_time_s
+        self.began = began
+        self.started = time.perf_counter()  # the tree is ready (reused or new)
+        self.ended = self.started  # the last iteration ended
         self.overhead_s = 0.0  # measured: how long an iteration's round outlasts its limit
         self.root_overhead_s = 0.0  # measured: how long a root solve's iteration outlasts it
         self.seen_overhead_s = 0.0  # the two as measured in this decision (not carried over)
@@ -458,13 +462,24 @@ class _Run:
 
     def exploit(self) -> None:
         """Exploitation stage: recovery only, until its budget is spent."""
-        if not self.o.recovery:
-            return
-        while self.spent("recovery") < self.o.exploitation_calls and not self.out_of_time():
-            node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
-            if node is None:
+        try:
+            if not self.o.recovery:
                 return
-            self.recover(node)
+            while self.spent("recovery") < self.o.exploitation_calls and not self.out_of_time():
+                node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
+                if node is None:
+                    return
+                self.recover(node)
+        finally:
+            self.ended = time.perf_counter()
+
+    def phases(self) -> dict[str, float]:
+        """Seconds before the first iteration (the tree reused or made) and after the last
+        (the decision's answer and stats): what no call's limit covers."""
+        return {
+            "setup_s": round(self.started - self.began, 4),
+            "tail_s": round(time.perf_counter() - self.ended, 4),
+        }
 
     def recover(self, node: StateNode) -> None:
         self.iterate(node, False, False)
