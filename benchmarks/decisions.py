@@ -138,6 +138,15 @@ def measure(args: argparse.Namespace) -> None:
     print(json.dumps(end))
 
 
+def _rows(path: str) -> list[dict[str, Any]]:
+    """The lines of a decision file, or a clear error for a missing or broken one."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+        return [json.loads(line) for line in text.splitlines() if line.strip()]
+    except (OSError, json.JSONDecodeError) as err:
+        raise HindschedError(f"cannot read decision file {path}: {err}") from None
+
+
 def _pct(xs: list[float], q: float) -> float:
     xs = sorted(xs)
     return xs[min(len(xs) - 1, math.ceil(q * len(xs)) - 1)]
@@ -151,7 +160,7 @@ def report(paths: list[str]) -> None:
         f"| wall: {'first':>6} {'median':>6} {'p95':>6} {'max':>6} | {'calls/dec':>9} makespan"
     )
     for p in paths:
-        rows = [json.loads(line) for line in Path(p).read_text(encoding="utf-8").splitlines()]
+        rows = _rows(p)
         decisions = [r for r in rows if "decision" in r]
         end = next((r["end"] for r in rows if "end" in r), {})
         if not decisions:
@@ -176,7 +185,7 @@ def aggregate(paths: list[str]) -> None:
     decisions: list[dict[str, Any]] = []
     makespans: list[float] = []
     for p in paths:
-        rows = [json.loads(line) for line in Path(p).read_text(encoding="utf-8").splitlines()]
+        rows = _rows(p)
         decisions += [r for r in rows if "decision" in r]
         end = next((r["end"] for r in rows if "end" in r), {})
         if "makespan" in end:
