@@ -182,3 +182,21 @@ def test_the_planner_cuts_its_calls_to_the_deadline_and_falls_back_to_the_dispat
     free = Planner(domain, solver)
     assert free.plan_many([Request(state)], fallback=True)[0] is not None
     assert solver.limits[-1] == 30 and free.fallbacks == 0
+
+
+def test_before_any_iteration_overhead_is_measured_the_root_solves_is_reserved():
+    """The first warm decision follows a decision of one root solve: no iteration overhead
+    was measured, and its iterations reserve the root solve's instead of nothing."""
+    import time
+
+    from hindsched.searches.ho import HOOptions, _Run
+    from hindsched.searches.tree import PolicyTree
+
+    domain, state = _cell()
+    planner = Planner(domain, _cpsat())
+    run = _Run(HOOptions(max_time_s=2.0), PolicyTree(state, domain), planner, time.perf_counter())
+    assert run._time_for(3)  # nothing measured: 3 x 50 ms fit in 2 s
+    run.root_overhead_s = 0.7
+    assert run._overhead() == 0.7 and not run._time_for(3)  # 3 x 0.75 s do not
+    run.overhead_s = 0.1
+    assert run._overhead() == 0.1 and run._time_for(3)  # measured: it takes over

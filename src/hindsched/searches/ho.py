@@ -437,8 +437,16 @@ class _Run:
         overhead) before the deadline."""
         if self.deadline is None:
             return True
-        need = self._rounds(calls) * (_MIN_CALL_S + self.overhead_s)
+        need = self._rounds(calls) * (_MIN_CALL_S + self._overhead())
         return self.deadline - time.perf_counter() >= need
+
+    def _overhead(self) -> float:
+        """What an iteration's round is reserved beyond its calls' limit: the overhead
+        measured for iterations, or before any was (the first warm decision follows a
+        decision of one root solve), the root solve's: its model building and plan
+        integration are the same work (at 100 tasks, nearly a second: without it the
+        second decision outlasted a 5 s budget by up to 1.4 s in 9 of 11 runs)."""
+        return self.overhead_s if self.overhead_s > 0 else self.root_overhead_s
 
     def spent(self, kind: str) -> int:
         """Calls of ``kind`` counted against this decision's budget: its own, and with
@@ -549,7 +557,7 @@ class _Run:
             left = self.deadline - time.perf_counter()
             reserve, least = max(left * _FIRST_RESERVE, self.root_overhead_s), 0.01
         else:
-            reserve, least = self._rounds(len(requests)) * self.overhead_s, _MIN_CALL_S
+            reserve, least = self._rounds(len(requests)) * self._overhead(), _MIN_CALL_S
         fallbacks = self.planner.fallbacks
         plans = self.planner.plan_many(requests, self.deadline, reserve, least, fallback=first)
         self._limit = self.planner.last_limit_s
