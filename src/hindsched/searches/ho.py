@@ -538,7 +538,10 @@ class _Run:
             self.seen_root_overhead_s = max(self.seen_root_overhead_s, over)
             self.root_overhead_s = max(self.root_overhead_s, over)
         else:
-            over = elapsed / max(1, self._rounds(len(jobs))) - limit
+            # beyond the limit, or beyond the calls' own time when they ended early (their
+            # plans' integration is paid whatever the solver took)
+            rounds = max(1, self._rounds(len(jobs)))
+            over = max(elapsed / rounds - limit, (elapsed - min(solving, rounds * limit)) / rounds)
             self.seen_overhead_s = max(self.seen_overhead_s, over)
             self.overhead_s = max(self.overhead_s, over)
         self._limit = None
