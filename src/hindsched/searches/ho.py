@@ -445,7 +445,7 @@ class _Run:
         measured for iterations, or before any was (the first warm decision follows a
         decision of one root solve), the root solve's: its model building and plan
         integration are the same work (at 100 tasks, nearly a second: without it the
-        second decision outlasted a 5 s budget by up to 1.4 s in 9 of 11 runs)."""
+        second decision outlasted a 5 s budget by up to 1.4 s in 10 of 11 runs)."""
         return self.overhead_s if self.overhead_s > 0 else self.root_overhead_s
 
     def spent(self, kind: str) -> int:
