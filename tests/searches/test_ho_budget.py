@@ -71,5 +71,5 @@ def test_a_decision_reports_the_time_no_call_limit_covers():
     domain, state = _cell()
     ho = HindsightOptimization({**HO, "max_time_s": 0.5})
     d = ho.decide(state, domain, _solver())
-    assert 0 <= d.stats["setup_s"] and 0 <= d.stats["tail_s"]
+    assert d.stats["setup_s"] >= 0 and d.stats["tail_s"] >= 0
     assert d.stats["setup_s"] + d.stats["tail_s"] <= d.stats["used_s"]
