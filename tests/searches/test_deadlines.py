@@ -14,7 +14,7 @@ from hindsched.core.scheduling import determinize
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
 from hindsched.searches.ho import HindsightOptimization
-from hindsched.searches.planner import Planner
+from hindsched.searches.planner import Planner, Request, time_share
 from hindsched.solvers.cpsat import CpSatSolver
 from hindsched.solvers.dispatch import DispatchSolver
 
@@ -138,7 +138,7 @@ def test_ho_reserves_the_overheads_of_earlier_decisions_from_its_first_iteration
     domain, state = _cell()
     ho = HindsightOptimization({**HO, "max_time_s": 0.5})
     ho.decide(state, domain, _cpsat())
-    assert reserved == [(None, 0.0)]  # nothing measured before the first decision
+    assert reserved == [(0.0, 0.0)]  # nothing measured before the first decision
     (measured,) = ho._overheads
     assert measured[1] > 0  # a call's plan is built and merged after its solve
     d = ho.decide(state, domain, _cpsat())
@@ -154,7 +154,7 @@ def test_ho_measures_the_overhead_of_calls_that_end_before_their_limit():
     d = ho.decide(state, domain, _cpsat())
     assert d.stats["iterations"] > 1  # the budget did not bind: iterations after the root's
     ((calls, root),) = ho._overheads
-    assert calls is not None and calls > 0 and root > 0
+    assert calls > 0 and root > 0
 
 
 def test_until_a_call_is_measured_ho_reserves_a_root_solves_overhead(monkeypatch):
@@ -170,13 +170,13 @@ def test_until_a_call_is_measured_ho_reserves_a_root_solves_overhead(monkeypatch
     class Spy(ho_module._Run):
         def iterate(self, node, mitigate, prevent):
             if node is not self.tree.root and not reserved:
-                reserved.append(self._call_overhead())
+                reserved.append(self._overhead())
             return super().iterate(node, mitigate, prevent)
 
     monkeypatch.setattr(ho_module, "_Run", Spy)
     domain, state = _cell()
     ho = HindsightOptimization({**HO, "max_time_s": 600})
-    ho._overheads = deque([(None, 0.125)], maxlen=ho_module._OVERHEAD_WINDOW)
+    ho._overheads = deque([(0.0, 0.125)], maxlen=ho_module._OVERHEAD_WINDOW)
     ho.decide(state, domain, _cpsat())
     assert reserved == [0.125]
 
@@ -186,3 +186,52 @@ def test_ho_without_a_budget_measures_no_overheads():
     ho = HindsightOptimization(HO)
     ho.decide(state, domain, _cpsat())
     assert not getattr(ho, "_overheads", None)
+
+
+def test_calls_under_a_deadline_share_the_time_left_by_rounds_of_workers():
+    import time
+
+    far = time.perf_counter() + 10.0
+    share = time_share(far, calls=4, workers=2, reserve_s=2.0)
+    assert 3.0 < share <= 4.0  # (10 - 2) / 2 rounds, less the moments since
+    assert time_share(far, calls=4, workers=2, own_limit_s=1.0) == 1.0  # never above its own
+    assert time_share(time.perf_counter() - 1.0, calls=3, min_limit_s=0.05) == 0.05
+
+
+def test_the_planner_cuts_its_calls_to_the_deadline_and_falls_back_to_the_dispatching_rule():
+    import time
+
+    domain, state = _cell()
+    solver = _NothingWhenCut()
+    cut = Planner(domain, solver)
+    assert cut.plan_many([Request(state)], time.perf_counter() + 0.5)[0] is None
+    assert solver.limits[-1] < 0.5 and cut.last_limit_s == solver.limits[-1]
+    assert cut.fallbacks == 0
+    rescued = Planner(domain, solver)
+    plan = rescued.plan_many([Request(state)], time.perf_counter() + 0.5, fallback=True)[0]
+    dispatch = Planner(domain, DispatchSolver()).plan(state)
+    assert rescued.fallbacks == 1 and plan is not None and dispatch is not None
+    assert plan.schedule.assignments == dispatch.schedule.assignments
+    assert check_schedule(determinize(state, domain), plan.schedule.shifted(-state.time)) == []
+    # without a deadline: the solver's own limit, and a plan of its own
+    free = Planner(domain, solver)
+    assert free.plan_many([Request(state)], fallback=True)[0] is not None
+    assert solver.limits[-1] == 30 and free.fallbacks == 0
+
+
+def test_before_any_iteration_overhead_is_measured_the_root_solves_is_reserved():
+    """The first warm decision follows a decision of one root solve: no iteration overhead
+    was measured, and its iterations reserve the root solve's instead of nothing."""
+    import time
+
+    from hindsched.searches.ho import HOOptions, _Run
+    from hindsched.searches.tree import PolicyTree
+
+    domain, state = _cell()
+    planner = Planner(domain, _cpsat())
+    run = _Run(HOOptions(max_time_s=2.0), PolicyTree(state, domain), planner, time.perf_counter())
+    assert run._time_for(3)  # nothing measured: 3 x 50 ms fit in 2 s
+    run.root_overhead_s = 0.7
+    assert run._overhead() == 0.7 and not run._time_for(3)  # 3 x 0.75 s do not
+    run.overhead_s = 0.1
+    assert run._overhead() == 0.1 and run._time_for(3)  # measured: it takes over

@@ -23,6 +23,13 @@ default; with ``unexplored: ignore``, ``reuse_tree: false``, ``min_path_prob: 0`
 without estimates every outcome weighs 1, so the leaf priority is the path
 probability whatever ``leaf_priority`` says).
 
+Budgets are per decision, as in the paper: a decision makes its own calls whatever
+the subtree it inherits with ``reuse_tree`` holds. ``reuse_budget: true`` (not the
+paper's accounting; issue 13) counts the trajectories of each mechanism that already
+went through the reused root against the decision's budgets, topping them up as MCTS
+with tree reuse does: a decision whose state the previous one explored well makes
+few calls or none (stats ``inherited``).
+
 With ``value: scenarios`` the root decision is made on a common footing instead: the same
 three mechanisms make candidate root plans — the optimistic plan (eq. 12 from
 the root), and per failure set the sampled scenarios reveal, a mitigation plan
@@ -111,6 +118,12 @@ class HOOptions(PluginOptions):
     )
     reuse_tree: bool = Field(
         default=True, description="keep the subtree of the state reached at the next decision"
+    )
+    reuse_budget: bool = Field(
+        default=False,
+        description="with reuse_tree, count the trajectories a reused subtree already holds "
+        "against the decision's call budgets (topped up, as MCTS with tree reuse; not the "
+        "paper's per-decision budget)",
     )
     switch_margin: float = Field(
         default=0.0,
@@ -219,15 +232,16 @@ class HindsightOptimization(Search):
         calls0, hits0 = planner.calls, planner.hits
         tree = self._tree_for(state, domain)
         run = _Run(self.options, tree, planner, began)
+        if self.options.reuse_budget:
+            run.inherited = tree.inherited()
         # overheads measured in the last decisions (a snapshot of an older version has none):
         # a warm decision's first iteration reserves them as later iterations do
         recent: deque[tuple[float, float]] = getattr(self, "_overheads", None) or deque(
             maxlen=_OVERHEAD_WINDOW
         )
         if recent:
+            run.overhead_s = max(o for o, _ in recent)
             run.root_overhead_s = max(r for _, r in recent)
-            measured = [o for o, _ in recent if o is not None]
-            run.overhead_s = max(measured) if measured else None
         if not tree.root.explored:
             run.recover(tree.root)
         run.explore()
@@ -267,6 +281,9 @@ class HindsightOptimization(Search):
             "used_s": time.perf_counter() - began,
             "unexplored": tree.unexplored() if run.out_of_time() else 0,
         }
+        stats.update(run.phases())
+        if self.options.reuse_budget:
+            stats["inherited"] = run.inherited
         return Decision(best.action, best.cost, stats, time.perf_counter() - began)
 
     def _decide_on_scenarios(self, state: State, domain: Domain, solver: Solver) -> Decision:
@@ -385,14 +402,18 @@ class _Run:
         self.tree = tree
         self.planner = planner
         self.deadline = None if options.max_time_s is None else began + options.max_time_s
-        # measured: how long an iteration's round outlasts its limit (None: not yet)
-        self.overhead_s: float | None = None
+        self.began = began
+        self.started = time.perf_counter()  # the tree is ready (reused or new)
+        self.ended = self.started  # the last iteration ended
+        self.overhead_s = 0.0  # measured: how long an iteration's round outlasts its limit
         self.root_overhead_s = 0.0  # measured: how long a root solve's iteration outlasts it
-        # the two as measured in this decision (not carried over; None: no iteration ran)
-        self.seen_overhead_s: float | None = None
+        self.seen_overhead_s = 0.0  # the two as measured in this decision (not carried over)
         self.seen_root_overhead_s = 0.0
         self.stopped = False  # an iteration was not started: no time left for its calls
         self._limit: float | None = None  # the time limit of the calls under way
+        # with reuse_budget: trajectories of each mechanism the reused subtree already holds,
+        # counted against this decision's budgets
+        self.inherited: dict[str, int] = {}
         self.counts = {
             "iterations": 0,
             "recovery": 0,
@@ -407,12 +428,6 @@ class _Run:
     def out_of_time(self) -> bool:
         return self.deadline is not None and (self.stopped or time.perf_counter() > self.deadline)
 
-    def _call_overhead(self) -> float:
-        """The overhead a call reserves: as measured, or until an iteration's calls were (a
-        first decision may solve the root alone), a root solve's (its model beyond the
-        limit, its plan's integration), which is no smaller."""
-        return self.root_overhead_s if self.overhead_s is None else self.overhead_s
-
     def _rounds(self, calls: int) -> int:
         """Rounds of ``calls`` independent calls (one after another on each worker)."""
         return -(-calls // max(1, self.o.workers))
@@ -422,18 +437,31 @@ class _Run:
         overhead) before the deadline."""
         if self.deadline is None:
             return True
-        need = self._rounds(calls) * (_MIN_CALL_S + self._call_overhead())
+        need = self._rounds(calls) * (_MIN_CALL_S + self._overhead())
         return self.deadline - time.perf_counter() >= need
+
+    def _overhead(self) -> float:
+        """What an iteration's round is reserved beyond its calls' limit: the overhead
+        measured for iterations, or before any was (the first warm decision follows a
+        decision of one root solve), the root solve's: its model building and plan
+        integration are the same work (at 100 tasks, nearly a second: without it the
+        second decision outlasted a 5 s budget by up to 1.4 s in 10 of 11 runs)."""
+        return self.overhead_s if self.overhead_s > 0 else self.root_overhead_s
+
+    def spent(self, kind: str) -> int:
+        """Calls of ``kind`` counted against this decision's budget: its own, and with
+        ``reuse_budget`` the trajectories of that mechanism its reused subtree holds."""
+        return self.counts[kind] + self.inherited.get(kind, 0)
 
     def explore(self) -> None:
         """Exploration stage: all three mechanisms per selected contingency state."""
-        o, c = self.o, self.counts
+        o = self.o
         wants_m = o.mitigation and o.exploration_calls > 0
         wants_p = o.prevention and o.exploration_calls > 0
         while not self.out_of_time():
-            m_left = wants_m and c["mitigation"] < o.exploration_calls
-            p_left = wants_p and c["prevention"] < o.exploration_calls
-            if not (m_left or p_left) or c["recovery"] >= o.exploitation_calls:
+            m_left = wants_m and self.spent("mitigation") < o.exploration_calls
+            p_left = wants_p and self.spent("prevention") < o.exploration_calls
+            if not (m_left or p_left) or self.spent("recovery") >= o.exploitation_calls:
                 return
             node = self.tree.select(o.ucb_c, o.ucb_relative)
             if node is None:
@@ -442,13 +470,24 @@ class _Run:
 
     def exploit(self) -> None:
         """Exploitation stage: recovery only, until its budget is spent."""
-        if not self.o.recovery:
-            return
-        while self.counts["recovery"] < self.o.exploitation_calls and not self.out_of_time():
-            node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
-            if node is None:
+        try:
+            if not self.o.recovery:
                 return
-            self.recover(node)
+            while self.spent("recovery") < self.o.exploitation_calls and not self.out_of_time():
+                node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
+                if node is None:
+                    return
+                self.recover(node)
+        finally:
+            self.ended = time.perf_counter()
+
+    def phases(self) -> dict[str, float]:
+        """Seconds before the first iteration (the tree reused or made) and after the last
+        (the decision's answer and stats): what no call's limit covers."""
+        return {
+            "setup_s": round(self.started - self.began, 4),
+            "tail_s": round(time.perf_counter() - self.ended, 4),
+        }
 
     def recover(self, node: StateNode) -> None:
         self.iterate(node, False, False)
@@ -490,22 +529,21 @@ class _Run:
 
     def _measure(self, first: bool, elapsed: float, solving: float, jobs: list[Any]) -> None:
         """What an iteration took beyond its calls' time limit (model building, plans,
-        integration): the overhead later iterations, and later root solves, reserve. Calls
-        that ended before their limit show at least the time outside the solver (their
-        plans' integration): ``solving`` is the solver's own time of the calls."""
+        integration): the overhead later iterations, and later root solves, reserve."""
         limit = self._limit
         if limit is None:
             return
-        if first:
+        if first:  # a solve that ended early shows at least its plan's integration
             over = elapsed - min(limit, solving)
             self.seen_root_overhead_s = max(self.seen_root_overhead_s, over)
             self.root_overhead_s = max(self.root_overhead_s, over)
         else:
+            # beyond the limit, or beyond the calls' own time when they ended early (their
+            # plans' integration is paid whatever the solver took)
             rounds = max(1, self._rounds(len(jobs)))
-            on_path = solving * rounds / max(1, len(jobs))  # the calls one worker ran
-            over = max(0.0, (elapsed - min(rounds * limit, on_path)) / rounds)
-            self.seen_overhead_s = max(self.seen_overhead_s or 0.0, over)
-            self.overhead_s = max(self.overhead_s or 0.0, over)
+            over = max(elapsed / rounds - limit, (elapsed - min(solving, rounds * limit)) / rounds)
+            self.seen_overhead_s = max(self.seen_overhead_s, over)
+            self.overhead_s = max(self.overhead_s, over)
         self._limit = None
 
     def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
@@ -518,37 +556,24 @@ class _Run:
         if self.deadline is None:
             return self.planner.plan_many(requests)
         first = not self.tree.root.explored
-        limit = self.planner.time_limit_s
-        rounds = max(1, self._rounds(len(requests)))
-        left = self.deadline - time.perf_counter()
         if first:
-            share = max(0.01, left - max(left * _FIRST_RESERVE, self.root_overhead_s))
+            left = self.deadline - time.perf_counter()
+            reserve, least = max(left * _FIRST_RESERVE, self.root_overhead_s), 0.01
         else:
-            share = max(_MIN_CALL_S, left / rounds - self._call_overhead())
-        self._limit = share if limit is None else min(limit, share)
-        self.planner.time_limit_s = self._limit
-        try:
-            plans = self.planner.plan_many(requests)
-        finally:
-            self.planner.time_limit_s = limit
-        if first and plans and plans[0] is None:
-            plans[0] = self._fallback(requests[0])
-        return plans
-
-    def _fallback(self, request: Request) -> Plan | None:
-        """The dispatching rule's plan for ``request``: the solver had none in the time."""
-        dispatch = Planner(self.planner.domain, get_plugin("solver", "dispatch")({}))
-        plan = dispatch.plan_many([request])[0]
-        if plan is not None:
+            reserve, least = self._rounds(len(requests)) * self._overhead(), _MIN_CALL_S
+        fallbacks = self.planner.fallbacks
+        plans = self.planner.plan_many(requests, self.deadline, reserve, least, fallback=first)
+        self._limit = self.planner.last_limit_s
+        if self.planner.fallbacks > fallbacks:
             self.counts["fallback"] = 1
-        return plan
+        return plans
 
     def _integrate(self, kind: str, start: StateNode, plan: Plan | None) -> None:
         if plan is None:
             if kind == "recovery":
                 self.tree.mark_dead(start)
             return
-        merged = self.tree.integrate(start, plan.trajectory, plan.schedule)
+        merged = self.tree.integrate(start, plan.trajectory, plan.schedule, kind)
         c = self.counts
         c["trajectories"] += 1
         c["merged"] += merged.merged
@@ -609,23 +634,18 @@ class _Evaluation:
 
     def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
         """Plans for ``requests``; under a wall-clock budget, no call outlives it by much
-        (each solver call is limited to the time left)."""
+        (each solver call is limited to the time left, batch by batch of the workers)."""
         if self.deadline is None:
             return self.planner.plan_many(requests)
-        limit = self.planner.time_limit_s
         plans: list[Plan | None] = []
         size = max(1, self.o.workers)
-        try:
-            for i in range(0, len(requests), size):
-                left = self.deadline - time.perf_counter()
-                if i > 0 and left <= 0:  # out of time: what is left is not planned
-                    plans += [None] * (len(requests) - i)
-                    break
-                left = max(0.05, left)
-                self.planner.time_limit_s = left if limit is None else min(limit, left)
-                plans += self.planner.plan_many(requests[i : i + size])
-        finally:
-            self.planner.time_limit_s = limit
+        for i in range(0, len(requests), size):
+            if i > 0 and self.deadline - time.perf_counter() <= 0:
+                plans += [None] * (len(requests) - i)  # out of time: the rest is not planned
+                break
+            batch = requests[i : i + size]
+            # each call of the batch gets the whole time left (one round on the workers)
+            plans += self.planner.plan_many(batch, self.deadline, min_limit_s=_MIN_CALL_S)
         return plans
 
     def _solve(self, requests: list[Request], kind: str) -> list[Plan | None]:
