@@ -6,7 +6,7 @@ import pytest
 
 from hindsched.core.domain import Domain, Scenario
 from hindsched.core.errors import InvalidActionError
-from hindsched.core.search import Decision, Search
+from hindsched.core.search import WALL_CLOCK_STATS, Decision, Search
 from hindsched.core.simulator import check_execution, simulate
 from hindsched.searches.reactive import Reactive
 from hindsched.solvers.dispatch import DispatchSolver
@@ -39,7 +39,8 @@ def test_same_scenario_same_run():
     one, two = failing_run().to_json(), failing_run().to_json()
     one.pop("planning_time_s"), two.pop("planning_time_s")  # wall-clock, the rest is exact
     for stats in (*one["stats"], *two["stats"]):
-        stats.pop("used_s", None)  # wall-clock too (the anytime budget's report)
+        for key in WALL_CLOCK_STATS:  # wall-clock too (the anytime budget's report)
+            stats.pop(key, None)
     assert one == two
 
 

@@ -16,6 +16,7 @@ from hindsched.core.plugins import get_plugin
 from hindsched.core.problem_file import read_problem
 from hindsched.core.schedule import Assignment, Schedule, Status, check_schedule
 from hindsched.core.scheduling import determinize
+from hindsched.core.search import WALL_CLOCK_STATS
 from hindsched.core.simulator import RunResult, check_execution
 from hindsched.core.state import State
 from hindsched.service.client import CellDriver as Driver
@@ -75,12 +76,11 @@ def executed(run: RunResult) -> list[tuple[str, str, int, int]]:
 
 def assert_same_decision(got: dict[str, Any], expected: dict[str, Any]) -> None:
     """Two ``next`` answers decide alike: the action, its expected makespan and the search's
-    stats but its wall clock (``used_s``)."""
+    stats but its wall clock (``WALL_CLOCK_STATS``)."""
     assert got["assignments"] == expected["assignments"]
     assert got["expected_makespan"] == expected["expected_makespan"]
-    wall = ("used_s",)
-    assert {k: v for k, v in got["stats"].items() if k not in wall} == {
-        k: v for k, v in expected["stats"].items() if k not in wall
+    assert {k: v for k, v in got["stats"].items() if k not in WALL_CLOCK_STATS} == {
+        k: v for k, v in expected["stats"].items() if k not in WALL_CLOCK_STATS
     }
 
 

@@ -16,7 +16,11 @@ from hindsched.core.options import PluginOptions, coerce_options
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
 
-__all__ = ["Decision", "Search"]
+__all__ = ["WALL_CLOCK_STATS", "Decision", "Search"]
+
+WALL_CLOCK_STATS = ("used_s", "setup_s", "tail_s")
+"""Keys of a decision's stats that report wall-clock time: the only ones that differ between
+two runs of the same config and seed (under call or work budgets)."""
 
 
 @dataclass(frozen=True)
