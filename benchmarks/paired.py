@@ -53,8 +53,7 @@ def main() -> None:
         print(f"paired.py: {err}", file=sys.stderr)
         sys.exit(2)
     print(
-        "| case | method | pairs | method − proposed | ± se | p | "
-        "proposed better / same / worse |"
+        "| case | method | pairs | method − proposed | ± se | p | proposed better / same / worse |"
     )
     print("|---|---|---:|---:|---:|---:|---|")
     for case, method in order:

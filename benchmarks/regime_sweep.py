@@ -153,7 +153,9 @@ def _key(label: str, size: int, run: int, case: str | None = None, kind: str = "
 
 
 def _record_key(r: dict[str, Any]) -> str:
-    return _key(r["setting"], r["assemblies"], r["run"], r.get("case"), r.get("scenarios", "random"))
+    return _key(
+        r["setting"], r["assemblies"], r["run"], r.get("case"), r.get("scenarios", "random")
+    )
 
 
 def _item_key(item: Item) -> str:

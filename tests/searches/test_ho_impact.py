@@ -76,8 +76,6 @@ def test_without_estimates_impact_is_probability_alone():
     assert failed(tree.select(0.05)) == {"a"}
 
 
-
-
 def test_the_paper_variant_does_not_depend_on_the_leaf_priority():
     problem, domain = prevention_problem(0.3), Stall()
     solver = CpSatSolver({"workers": 1, "max_deterministic_time": 1.0, "time_limit_s": 30})
