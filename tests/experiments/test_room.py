@@ -16,6 +16,7 @@ from hindsched.experiments import executors
 from hindsched.experiments.config import load_experiment
 from hindsched.experiments.room import room_of
 from hindsched.experiments.runner import run_experiment
+from hindsched.experiments.summary import _room_markdown
 
 from conftest import DATA
 
@@ -75,6 +76,27 @@ def test_room_and_captured_share_by_hand():
     assert r["captured"]["ho"]["diff_mean"] == 5.0
     assert r["captured"]["ho"]["diff_stderr"] == pytest.approx(5 / 3**0.5, abs=1e-3)
     assert r["captured"]["mcts"]["share"] == pytest.approx(-0.3)
+
+
+@pytest.mark.parametrize("methods", [["reactive"], ["reactive", "ho", "mcts"]])
+def test_the_room_table_has_as_many_cells_per_row_as_its_header(methods):
+    """A room table with the baseline alone (a calibration run) or with methods: every
+    row, the separator included, has the header's number of cells."""
+    rows = [
+        {"method": m, "run": i, "makespan": v}
+        for m, vs in {"reactive": [100, 110], "ho": [95, 100], "mcts": [104, 112]}.items()
+        if m in methods
+        for i, v in enumerate(vs)
+    ]
+    bounds = [
+        {"run": i, "status": "ok", "bound": 90, "optimal": True, "failure_free": 80}
+        for i in range(2)
+    ]
+    summary = {"cases": {"c": {"room": room_of(rows, bounds, methods)}}}
+    table = [x for x in _room_markdown(summary, methods) if x.startswith("|")]
+    assert len(table) == 3  # header, separator, the case's row
+    assert len({x.count("|") for x in table}) == 1
+    assert table[0].count("|") == 6 + len(methods) - 1
 
 
 def test_every_run_gets_a_bound_below_what_its_methods_executed(finished):

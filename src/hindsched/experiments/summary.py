@@ -310,9 +310,8 @@ def _room_markdown(summary: dict[str, Any], methods: Sequence[str]) -> list[str]
         f"a method's share is sum({baseline} - method) / sum({baseline} - bound) over the runs "
         f"(± the paired standard error of {baseline} - method).",
         "",
-        "| case | runs | failure-free | mean bound | room | "
-        + " | ".join(f"{m} captures" for m in others)
-        + " |",
+        "| case | runs | failure-free | mean bound | room |"
+        + "".join(f" {m} captures |" for m in others),
         "|---|---:|---:|---:|---:|" + "---:|" * len(others),
     ]
     for label, r in rooms.items():
@@ -330,9 +329,8 @@ def _room_markdown(summary: dict[str, Any], methods: Sequence[str]) -> list[str]
             room = "-" if r["room"] is None else f"{100 * r['room']:.1f}%"
             lines.append(
                 f"| {label} | {r['runs']} | {r['failure_free']:.1f} | "
-                f"{r['bound']['mean']:.1f} ± {r['bound']['stderr']:.1f} | {room} | "
-                + " | ".join(cells)
-                + " |"
+                f"{r['bound']['mean']:.1f} ± {r['bound']['stderr']:.1f} | {room} |"
+                + "".join(f" {cell} |" for cell in cells)
             )
     late = {label: r["time_limit_runs"] for label, r in rooms.items() if r["time_limit_runs"]}
     for label, runs in late.items():
