@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 
 import pytest
@@ -14,6 +15,14 @@ from hindsched.core.scheduling import SchedulingProblem
 
 FJSP_DIR = Path(__file__).resolve().parent / "data" / "fjsp"  # a copy: tests run from any clone
 DATA = Path(__file__).resolve().parent / "data"
+
+
+def default_sigint() -> None:
+    """``preexec_fn`` of a child that a test interrupts with SIGINT: a shell starts
+    background jobs with SIGINT ignored, which the child would inherit (and then not
+    stop); the child gets the default disposition, so Python raises KeyboardInterrupt."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
 
 # fast settings per solver for the small test problems; a third-party solver gets its defaults
 SOLVER_TEST_OPTIONS: dict[str, dict[str, object]] = {

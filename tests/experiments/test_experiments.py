@@ -17,7 +17,7 @@ from hindsched.experiments.config import load_experiment
 from hindsched.experiments.runner import run_experiment
 from hindsched.experiments.specs import expand, key_of
 
-from conftest import DATA
+from conftest import DATA, default_sigint
 
 CONFIG = DATA / "small-experiment.yaml"
 
@@ -194,7 +194,13 @@ def test_killing_the_command_then_resuming_completes(tmp_path, how):
         str(out),
         "--no-figures",
     ]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=default_sigint,
+    )
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
         if (out / "runs.jsonl").exists() and len(rows(out)) >= 9:  # into the ho runs

@@ -18,7 +18,7 @@ from hindsched.experiments.room import room_of
 from hindsched.experiments.runner import run_experiment
 from hindsched.experiments.summary import _room_markdown
 
-from conftest import DATA
+from conftest import DATA, default_sigint
 
 CONFIG = DATA / "small-experiment.yaml"
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -238,7 +238,13 @@ def test_killing_the_command_while_bounding_then_resuming_loses_nothing(tmp_path
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "hindsched", "experiment", str(path), "--output", str(out),
            "--no-figures"]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=default_sigint,
+    )
     deadline = time.monotonic() + 180
     bounds = out / "bounds.jsonl"
     while time.monotonic() < deadline and proc.poll() is None:
