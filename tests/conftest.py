@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import signal
+import subprocess
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -17,11 +20,34 @@ FJSP_DIR = Path(__file__).resolve().parent / "data" / "fjsp"  # a copy: tests ru
 DATA = Path(__file__).resolve().parent / "data"
 
 
-def default_sigint() -> None:
-    """``preexec_fn`` of a child that a test interrupts with SIGINT: a shell starts
-    background jobs with SIGINT ignored, which the child would inherit (and then not
-    stop); the child gets the default disposition, so Python raises KeyboardInterrupt."""
+def _default_sigint() -> None:
+    # a shell starts background jobs with SIGINT ignored, which the child would inherit
+    # (and then not stop): the child gets the default disposition, so Python raises
+    # KeyboardInterrupt
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def interrupt_when(
+    cmd: list[str], ready: Callable[[], bool], how: int, wait_s: float = 120
+) -> tuple[int, str]:
+    """Run ``cmd`` as a child, send it ``how`` once ``ready()`` holds (checked every 10 ms,
+    for at most ``wait_s``), and return its exit status and stderr. Fails the test if the
+    child ended before it could be interrupted."""
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_default_sigint,
+    )
+    deadline = time.monotonic() + wait_s
+    while time.monotonic() < deadline and proc.poll() is None and not ready():
+        time.sleep(0.01)
+    if proc.poll() is not None:
+        pytest.fail(f"{' '.join(map(str, cmd[2:4]))} ended before it could be interrupted")
+    proc.send_signal(how)
+    _, err = proc.communicate(timeout=120)
+    return proc.returncode, err
 
 
 # fast settings per solver for the small test problems; a third-party solver gets its defaults

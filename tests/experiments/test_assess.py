@@ -7,7 +7,6 @@ import signal
 import statistics
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -21,6 +20,8 @@ from hindsched.experiments.clairvoyant import clairvoyant_bound
 from hindsched.instances import load_instance
 from hindsched.searches.reactive import Reactive
 from hindsched.solvers.cpsat import CpSatSolver
+
+from conftest import interrupt_when
 
 ROOT = Path(__file__).resolve().parents[2]
 CELL = ROOT / "examples" / "cell.yaml"
@@ -192,16 +193,11 @@ def test_kill_9_then_the_same_command_gives_the_uninterrupted_report(tmp_path):
     work = tmp_path / "cell.json.work.jsonl"
     args = [sys.executable, "-m", "hindsched", "assess", str(CELL), "--scenarios", "30"]
     args += ["--seed", "4", "--workers", "1", "--output", str(out)]
-    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if work.exists() and len(work.read_text().splitlines()) >= 4:
-            break
-        time.sleep(0.01)
-    if proc.poll() is not None:
-        pytest.fail("the assessment ended before it could be killed")
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
+
+    def four_lines() -> bool:
+        return work.exists() and len(work.read_text().splitlines()) >= 4
+
+    interrupt_when(args, four_lines, signal.SIGKILL)
     assert not out.exists() and work.exists()
     kept = len(work.read_text().splitlines()) - 1
     assert 3 <= kept < 60

@@ -6,7 +6,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -17,7 +16,7 @@ from hindsched.experiments.config import load_experiment
 from hindsched.experiments.runner import run_experiment
 from hindsched.experiments.specs import expand, key_of
 
-from conftest import DATA, default_sigint
+from conftest import DATA, interrupt_when
 
 CONFIG = DATA / "small-experiment.yaml"
 
@@ -194,25 +193,16 @@ def test_killing_the_command_then_resuming_completes(tmp_path, how):
         str(out),
         "--no-figures",
     ]
-    proc = subprocess.Popen(
-        cmd,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-        preexec_fn=default_sigint,
-    )
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if (out / "runs.jsonl").exists() and len(rows(out)) >= 9:  # into the ho runs
-            break
-        time.sleep(0.02)
-    proc.send_signal(how)
-    _, err = proc.communicate(timeout=120)
+
+    def into_the_ho_runs() -> bool:
+        return (out / "runs.jsonl").exists() and len(rows(out)) >= 9
+
+    code, err = interrupt_when(cmd, into_the_ho_runs, how)
     if how == signal.SIGINT:
-        assert proc.returncode == 130, err
+        assert code == 130, err
         assert "continue with --resume" in err
     else:
-        assert proc.returncode == -signal.SIGKILL
+        assert code == -signal.SIGKILL
     stored = len(rows(out))
     assert 9 <= stored < 16
     done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=300)

@@ -6,7 +6,6 @@ import json
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -18,7 +17,7 @@ from hindsched.experiments.room import room_of
 from hindsched.experiments.runner import run_experiment
 from hindsched.experiments.summary import _room_markdown
 
-from conftest import DATA, default_sigint
+from conftest import DATA, interrupt_when
 
 CONFIG = DATA / "small-experiment.yaml"
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -238,22 +237,13 @@ def test_killing_the_command_while_bounding_then_resuming_loses_nothing(tmp_path
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "hindsched", "experiment", str(path), "--output", str(out),
            "--no-figures"]  # fmt: skip
-    proc = subprocess.Popen(
-        cmd,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-        preexec_fn=default_sigint,
-    )
-    deadline = time.monotonic() + 180
     bounds = out / "bounds.jsonl"
-    while time.monotonic() < deadline and proc.poll() is None:
-        if bounds.exists() and len(bounds.read_text().splitlines()) >= 3:
-            break
-        time.sleep(0.01)
-    proc.send_signal(how)
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == (130 if how == signal.SIGINT else -signal.SIGKILL), err
+
+    def three_bounds() -> bool:
+        return bounds.exists() and len(bounds.read_text().splitlines()) >= 3
+
+    code, err = interrupt_when(cmd, three_bounds, how, wait_s=180)
+    assert code == (130 if how == signal.SIGINT else -signal.SIGKILL), err
     kept = len(lines(bounds))
     assert 3 <= kept < 30 and len(lines(out / "runs.jsonl")) == 30
     done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=300)
