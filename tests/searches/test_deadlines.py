@@ -235,3 +235,55 @@ def test_before_any_iteration_overhead_is_measured_the_root_solves_is_reserved()
     assert run._overhead() == 0.7 and not run._time_for(3)  # 3 x 0.75 s do not
     run.overhead_s = 0.1
     assert run._overhead() == 0.1 and run._time_for(3)  # measured: it takes over
+
+
+class _WorseWhenCut(Solver):
+    """cpsat; a call whose limit is below its own returns the dispatching rule's schedule
+    (a cut-short answer). It records every call's limit and warm start."""
+
+    name = "worse-when-cut"
+
+    def __init__(self) -> None:
+        super().__init__({"time_limit_s": 30})
+        self.inner = _cpsat()
+        self.calls: list[tuple[float, Schedule | None]] = []
+
+    def _solve(self, problem, warm_start, time_limit_s):
+        self.calls.append((time_limit_s, warm_start))
+        if time_limit_s < self.options.time_limit_s:
+            return DispatchSolver()._solve(problem, None, time_limit_s)
+        return self.inner._solve(problem, warm_start, time_limit_s)
+
+
+def test_a_schedule_a_deadline_cut_short_is_solved_again_when_a_request_has_more_time():
+    import time
+
+    domain, state = _cell()
+    problem = determinize(state, domain)
+    solver = _WorseWhenCut()
+    planner = Planner(domain, solver)
+    cut = planner.plan_many([Request(state)], time.perf_counter() + 0.5)[0]
+    assert cut is not None and len(solver.calls) == 1
+    # the same limit again (the rest of one decision): answered from the cache
+    again = planner.plan_many([Request(state)], time.perf_counter() + 0.5)[0]
+    assert len(solver.calls) == 1 and again.schedule.assignments == cut.schedule.assignments
+    # the solver's own limit: solved again, warm-started from the cut schedule
+    full = planner.plan(state)
+    assert len(solver.calls) == 2
+    limit, hint = solver.calls[-1]
+    assert limit == 30 and hint is not None and hint.makespan == cut.schedule.makespan - state.time
+    assert full is not None and full.makespan <= cut.makespan
+    assert check_schedule(problem, full.schedule.shifted(-state.time)) == []
+    # now uncut: a request with any limit takes it from the cache
+    planner.plan_many([Request(state)], time.perf_counter() + 0.5)
+    assert planner.plan(state) is not None and len(solver.calls) == 2
+    assert planner.makespan(state) == full.makespan and len(solver.calls) == 2
+
+
+def test_a_schedule_a_deadline_did_not_cut_is_reused_under_call_budgets():
+    domain, state = _cell()
+    solver = _WorseWhenCut()
+    planner = Planner(domain, solver)
+    first = planner.plan(state)
+    assert planner.plan(state).schedule.assignments == first.schedule.assignments
+    assert len(solver.calls) == 1 and planner.hits == 1

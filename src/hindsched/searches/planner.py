@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 from hindsched.core.domain import Attempt, Domain
 from hindsched.core.plugins import get_plugin
-from hindsched.core.schedule import Schedule
+from hindsched.core.schedule import Schedule, Status
 from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
@@ -85,6 +85,10 @@ class Planner:
         self.solver = solver
         self.time_limit_s = time_limit_s
         self._cache: dict[SchedulingProblem, Schedule] = {}
+        # the limit of cached schedules a deadline cut short (not optimal, solved with
+        # less time than the solver's own): a later request that has more time solves
+        # again, warm-started from the cut schedule
+        self._cut: dict[SchedulingProblem, float] = {}
         self.calls = 0
         self.hits = 0
         self.solve_time_s = 0.0
@@ -94,6 +98,7 @@ class Planner:
     def clear(self) -> None:
         """Forget cached schedules and counters."""
         self._cache.clear()
+        self._cut.clear()
         self.calls = self.hits = 0
         self.solve_time_s = 0.0
 
@@ -127,16 +132,11 @@ class Planner:
         has no plan for in that time gets the dispatching rule's plan (counted in
         ``fallbacks``)."""
         if deadline is None or not requests:
-            return self._plan_many(requests)
-        limit = self.time_limit_s
+            return self._plan_many(requests, self.time_limit_s)
         self.last_limit_s = time_share(
-            deadline, len(requests), self.pool.workers, limit, reserve_s, min_limit_s
+            deadline, len(requests), self.pool.workers, self.time_limit_s, reserve_s, min_limit_s
         )
-        self.time_limit_s = self.last_limit_s
-        try:
-            plans = self._plan_many(requests)
-        finally:
-            self.time_limit_s = limit
+        plans = self._plan_many(requests, self.last_limit_s)
         if fallback and plans[0] is None:
             plans[0] = self.dispatch_plan(requests[0])
             self.fallbacks += plans[0] is not None
@@ -148,23 +148,44 @@ class Planner:
         dispatch = Planner(self.domain, get_plugin("solver", "dispatch")({}))
         return dispatch.plan_many([request])[0]
 
-    def _plan_many(self, requests: Sequence[Request]) -> list[Plan | None]:
+    def _cached(self, problem: SchedulingProblem, limit: float | None) -> bool:
+        """Whether the cache answers ``problem`` for a call of ``limit`` seconds: it
+        holds a schedule, and no deadline cut that schedule to less than half of
+        ``limit`` (a call with at least twice the time solves again)."""
+        if problem not in self._cache:
+            return False
+        cut = self._cut.get(problem)
+        return cut is None or (limit is not None and limit < _RESOLVE_FACTOR * cut)
+
+    def _plan_many(self, requests: Sequence[Request], limit: float | None) -> list[Plan | None]:
         problems = [determinize(r.state, self.domain, r.failing, r.forbidden) for r in requests]
-        jobs: dict[SchedulingProblem, tuple[Schedule | None, float | None]] = {}
+        # a limit below the solver's own is a deadline's: what it gives may be cut short
+        cuts = limit is not None and (self.time_limit_s is None or limit < self.time_limit_s)
+        jobs: dict[SchedulingProblem, Schedule | None] = {}
         for r, problem in zip(requests, problems, strict=True):
-            if problem in self._cache or problem in jobs:
+            if problem in jobs or self._cached(problem, limit):
                 self.hits += 1
                 continue
-            hint = r.warm_start.shifted(-r.state.time) if r.warm_start is not None else None
-            jobs[problem] = (hint, self.time_limit_s)
+            earlier = self._cache.get(problem)  # cut short: the new call starts from it
+            if earlier is not None and earlier.has_solution:
+                jobs[problem] = earlier
+            else:
+                jobs[problem] = r.warm_start.shifted(-r.state.time) if r.warm_start else None
         if jobs:
-            batch = [(p, hint, limit) for p, (hint, limit) in jobs.items()]
+            batch = [(p, hint, limit) for p, hint in jobs.items()]
             for (problem, _, _), schedule in zip(
                 batch, self.pool.solve(self.solver, batch), strict=True
             ):
-                self._cache[problem] = schedule
                 self.calls += 1
                 self.solve_time_s += schedule.wall_time_s
+                earlier = self._cache.get(problem)
+                if earlier is not None and _better(earlier, schedule):
+                    schedule = earlier
+                self._cache[problem] = schedule
+                if cuts and schedule.status != Status.OPTIMAL:
+                    self._cut[problem] = max(limit, self._cut.get(problem, 0.0))
+                else:
+                    self._cut.pop(problem, None)
         plans: list[Plan | None] = []
         for r, problem in zip(requests, problems, strict=True):
             schedule = self._cache[problem]
@@ -178,12 +199,15 @@ class Planner:
     def makespan(self, state: State) -> float | None:
         """The optimistic makespan from ``state`` (absolute time), without a trajectory."""
         problem = determinize(state, self.domain)
-        schedule = self._cache.get(problem)
-        if schedule is None:
-            schedule = self.solver.solve(problem, None, self.time_limit_s)
+        if not self._cached(problem, self.time_limit_s):
+            earlier = self._cache.get(problem)  # cut short by a deadline: start from it
+            hint = earlier if earlier is not None and earlier.has_solution else None
+            schedule = self.solver.solve(problem, hint, self.time_limit_s)
             self._cache[problem] = schedule
+            self._cut.pop(problem, None)
             self.calls += 1
         else:
+            schedule = self._cache[problem]
             self.hits += 1
         if not schedule.has_solution or schedule.makespan is None:
             return None
@@ -194,3 +218,13 @@ class Planner:
         """Share of plan requests answered from the cache."""
         total = self.calls + self.hits
         return self.hits / total if total else 0.0
+
+
+_RESOLVE_FACTOR = 2.0  # a cut schedule is solved again by a call with this much more time
+
+
+def _better(a: Schedule, b: Schedule) -> bool:
+    """Whether schedule ``a`` is strictly better than ``b`` (a solution, or a shorter one)."""
+    if not a.has_solution or a.makespan is None:
+        return False
+    return not b.has_solution or b.makespan is None or a.makespan < b.makespan
