@@ -279,3 +279,36 @@ def test_a_scalability_study_times_each_solver_against_the_best_known(tmp_path):
     assert len((out / "runs.jsonl").read_text().splitlines()) == len(rows)
     refused = subprocess.run([*cmd, "--case", "20"], capture_output=True, text=True)
     assert refused.returncode == 2 and "--case" in refused.stderr
+
+
+def test_a_work_ladder_study_reports_the_work_limit_that_reaches_the_best_known(tmp_path):
+    config = tmp_path / "work.yaml"
+    config.write_text(
+        SCALABILITY.replace("constraint_levels: [low, high]", "constraint_levels: [default]")
+        .replace("ladder_s: [0.05, 0.2, 1.0]", "ladder_s: [5]\nladder_work: [0.001, 0.05, 0.5]")
+        .replace("  - {name: dispatch}\n", "")
+    )
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "hindsched", "experiment", str(config), "--output", str(out)]
+    proc = subprocess.run([*cmd, "--quiet"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    rows = [json.loads(line) for line in (out / "runs.jsonl").read_text().splitlines()]
+    assert rows and all(r["level"] == "default" for r in rows)
+    for r in rows:
+        assert r["work_to_within"] in (0.001, 0.05, 0.5)
+        assert r["reached"] <= r["best_known"] * 1.05
+    summary = json.loads((out / "summary.json").read_text())
+    for cell in summary["cells"]:
+        works = [r["work_to_within"] for r in rows if r["warm_start"] == cell["warm_start"]]
+        assert cell["max_work"] == max(works)
+    assert "work ladder 0.001, 0.05, 0.5" in (out / "summary.md").read_text()
+
+
+def test_a_work_ladder_study_refuses_a_solver_without_a_work_limit(tmp_path):
+    config = tmp_path / "work.yaml"
+    config.write_text(SCALABILITY.replace("within: 0.05", "within: 0.05\nladder_work: [0.1]"))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "hindsched", "experiment", str(config), "--output", str(out)]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    assert proc.returncode == 2 and "no work limit" in proc.stderr
+    assert proc.stderr.count("\n") == 1 and not out.exists()

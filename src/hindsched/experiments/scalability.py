@@ -22,6 +22,14 @@ ladder_s: [0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 30]
 within: 0.05
 solvers: [{name: cpsat, workers: 2}]
 ```
+
+``ladder_work`` replaces the wall-clock ladder by one of deterministic work (each
+solver's ``max_deterministic_time``; the wall cap of every rung is the largest
+``ladder_s``): the answer is then the work limit a study's calls need, the same on
+every machine — how the paper set its low level's limit ("To determine the time
+limit for lower-level computations, we referred to the results mentioned in
+Table I", Sec. VII-C). ``constraint_levels: [default]`` keeps the domain's own
+constraint (for domains without that option).
 """
 
 from __future__ import annotations
@@ -61,13 +69,16 @@ class ScalabilityConfig(StrictModel):
     description: str = ""
     domain: PluginSpec = PluginSpec(name="incapacitated")
     tasks: list[int] = Field(min_length=1)
-    constraint_levels: list[Literal["low", "medium", "high"]] = Field(min_length=1)
+    constraint_levels: list[Literal["low", "medium", "high", "default"]] = Field(min_length=1)
     seeds: list[int] = Field(default_factory=lambda: [0])
     presolve_s: float = Field(default=120.0, gt=0)
     best_known_s: float = Field(default=600.0, gt=0)
     best_known_solver: PluginSpec = PluginSpec.model_validate({"name": "cpsat", "workers": 2})
     ladder_s: list[float] = Field(
         default_factory=lambda: [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0], min_length=1
+    )
+    ladder_work: list[float] | None = Field(
+        default=None, min_length=1, description="rungs of deterministic work, not seconds"
     )
     within: float = Field(default=0.05, gt=0, lt=1)
     max_states: int = Field(default=3, ge=1)
@@ -91,7 +102,15 @@ def _load(path: Path) -> tuple[ScalabilityConfig, str]:
         resolve_plugin("domain", config.domain, "domain")
         resolve_plugin("solver", config.best_known_solver, "best_known_solver")
         for i, s in enumerate(config.solvers):
-            resolve_plugin("solver", s, f"solvers[{i}]")
+            plugin = resolve_plugin("solver", s, f"solvers[{i}]")
+            if (
+                config.ladder_work
+                and "max_deterministic_time" not in type(plugin.options).model_fields
+            ):
+                raise ConfigError(
+                    f"solvers[{i}]: {s.name} has no work limit (max_deterministic_time), "
+                    "so it cannot run a ladder_work study"
+                )
     except HindschedError as err:
         raise ConfigError(f"{path}: {err}") from None
     data = config.model_dump(mode="json", exclude={"description", "paper"})
@@ -124,9 +143,10 @@ def _states(
         **plugin.options.model_dump(),
         "assemblies": assemblies,
         "tasks": n,
-        "constraint_level": level,
         "seed": seed,
     }
+    if level != "default":
+        options["constraint_level"] = level
     domain = plugin.cls(options)
     state = State.initial(domain.generate())
     long = _solver(config.best_known_solver, "best_known_solver", time_limit_s=config.presolve_s)
@@ -138,23 +158,32 @@ def _states(
 
 
 def _time_to_within(
-    solver: Solver,
+    spec: PluginSpec,
+    where: str,
     problem: SchedulingProblem,
     target: float,
-    ladder: list[float],
+    config: ScalabilityConfig,
     hint: Schedule | None,
-) -> tuple[float | None, int]:
-    """The wall time of the first ladder rung whose schedule is within target."""
+) -> tuple[float | None, float | None, int]:
+    """The wall time and (on a work ladder) the work of the first ladder rung whose
+    schedule is within target, and the best makespan reached."""
     best = 0
-    for limit in ladder:
+    if config.ladder_work:
+        cap = max(config.ladder_s)
+        rungs = [(cap, w) for w in config.ladder_work]
+    else:
+        rungs = [(limit, None) for limit in config.ladder_s]
+    plain = _solver(spec, where) if not config.ladder_work else None
+    for limit, work in rungs:
+        solver = plain or _solver(spec, where, max_deterministic_time=work)
         began = time.perf_counter()
         result = solver.solve(problem, hint, limit)
         took = time.perf_counter() - began
         if result.has_solution and result.makespan is not None:
             best = result.makespan
             if result.makespan <= target:
-                return took, best
-    return None, best
+                return took, work, best
+    return None, None, best
 
 
 def run_scalability(
@@ -188,15 +217,15 @@ def run_scalability(
                 known = reference.solve(problem, hint)
                 target = (1 + config.within) * (known.makespan or 0)
                 for i, spec in enumerate(config.solvers):
-                    solver = _solver(spec, f"solvers[{i}]")
                     for warm in ("cold", "warm"):
                         if (case, f"{spec.title}-{warm}") in done:
                             continue
-                        took, reached = _time_to_within(
-                            solver,
+                        took, work, reached = _time_to_within(
+                            spec,
+                            f"solvers[{i}]",
                             problem,
                             target,
-                            config.ladder_s,
+                            config,
                             hint if warm == "warm" else None,
                         )
                         row = {
@@ -214,16 +243,14 @@ def run_scalability(
                             "best_known": known.makespan,
                             "best_known_status": str(known.status),
                             "time_to_within_s": None if took is None else round(took, 3),
+                            "work_to_within": work,
                             "reached": reached,
                         }
                         store.append(row)
-                        progress.update(
-                            row,
-                            f"{case} {spec.title} {warm}: "
-                            + (
-                                "not within reach" if took is None else f"{took:.2f} s to {reached}"
-                            ),
-                        )
+                        reach = "not within reach" if took is None else f"{took:.2f} s"
+                        if work is not None:
+                            reach += f" (work {work:g})"
+                        progress.update(row, f"{case} {spec.title} {warm}: {reach} to {reached}")
     finally:
         store.close()
     return _write(directory, store.rows, config)
@@ -246,8 +273,9 @@ def _write(
                     ]
                     if not rs:
                         continue
-                    times = [r["time_to_within_s"] for r in rs]
-                    ok = [t for t in times if t is not None]
+                    ok = [r for r in rs if r["time_to_within_s"] is not None]
+                    times = [r["time_to_within_s"] for r in ok]
+                    works = [r["work_to_within"] for r in ok if r.get("work_to_within")]
                     summary["cells"].append(
                         {
                             "tasks": n,
@@ -256,17 +284,26 @@ def _write(
                             "warm_start": warm == "warm",
                             "states": len(rs),
                             "reached": len(ok),
-                            "mean_time_s": round(statistics.fmean(ok), 3) if ok else None,
+                            "mean_time_s": round(statistics.fmean(times), 3) if ok else None,
+                            "mean_work": round(statistics.fmean(works), 4) if works else None,
+                            "max_work": max(works) if works else None,
                         }
                     )
     write_atomic(directory / "summary.json", json.dumps(summary, indent=2) + "\n")
+    if config.ladder_work:
+        ladder = (
+            f"the work ladder {', '.join(f'{x:g}' for x in config.ladder_work)} "
+            f"(deterministic s, each capped at {max(config.ladder_s):g} s of wall clock; "
+            "`work` = mean / largest work limit that reached it)"
+        )
+    else:
+        ladder = f"the ladder {', '.join(f'{x:g}' for x in config.ladder_s)} s"
     lines = [
         f"# {config.name}: time to a schedule within {config.within:.0%} of the best known",
         "",
         f"Best known: {config.best_known_solver.name} for {config.best_known_s:g} s; "
-        f"presolve {config.presolve_s:g} s; times from the ladder "
-        f"{', '.join(f'{x:g}' for x in config.ladder_s)} s (mean over the next states "
-        "that reached it; `n/m` = states reaching it).",
+        f"presolve {config.presolve_s:g} s; times from {ladder} (mean over the next "
+        "states that reached it; `n/m` = states reaching it).",
         "",
     ]
     header = ["tasks", "solver"] + [
@@ -275,7 +312,9 @@ def _write(
         for w in (False, True)
     ]
     lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    csv_lines = ["tasks,level,solver,warm_start,states,reached,mean_time_s,paper_time_s"]
+    csv_lines = [
+        "tasks,level,solver,warm_start,states,reached,mean_time_s,paper_time_s,mean_work,max_work"
+    ]
     for n in config.tasks:
         for spec in config.solvers:
             cells = []
@@ -297,6 +336,8 @@ def _write(
                         cells.append("-")
                         continue
                     t = "did not reach" if c["mean_time_s"] is None else f"{c['mean_time_s']:g}s"
+                    if c.get("mean_work") is not None:
+                        t += f", work {c['mean_work']:g} / {c['max_work']:g}"
                     cell = f"{t} ({c['reached']}/{c['states']})"
                     if paper is not None:
                         cell += f" [paper {paper:g}s]"
@@ -304,7 +345,8 @@ def _write(
                     csv_lines.append(
                         f"{n},{lvl},{spec.title},{w},{c['states']},{c['reached']},"
                         f"{'' if c['mean_time_s'] is None else c['mean_time_s']},"
-                        f"{'' if paper is None else paper}"
+                        f"{'' if paper is None else paper},"
+                        f"{c.get('mean_work') or ''},{c.get('max_work') or ''}"
                     )
             lines.append(f"| {n} | {spec.title} | " + " | ".join(cells) + " |")
     write_atomic(directory / "summary.md", "\n".join(lines) + "\n")
