@@ -13,12 +13,14 @@ is asserted.
         --run 0 --output out/ho-100-run0.jsonl --profile out/ho-100-run0.prof
     python benchmarks/decisions.py --report out/*.jsonl
     python benchmarks/decisions.py --aggregate out/ho-100-run*.jsonl
+    python benchmarks/decisions.py --runs out/ho-100-run*.jsonl --label ho > out/ho/runs.jsonl
 """
 
 from __future__ import annotations
 
 import argparse
 import cProfile
+import gzip
 import io
 import json
 import math
@@ -141,9 +143,13 @@ def measure(args: argparse.Namespace) -> None:
 def _rows(path: str) -> list[dict[str, Any]]:
     """The lines of a decision file, or a clear error for a missing or broken one."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        if path.endswith(".gz"):
+            with gzip.open(path, "rt", encoding="utf-8") as f:
+                text = f.read()
+        else:
+            text = Path(path).read_text(encoding="utf-8")
         return [json.loads(line) for line in text.splitlines() if line.strip()]
-    except (OSError, json.JSONDecodeError) as err:
+    except (OSError, EOFError, json.JSONDecodeError) as err:
         raise HindschedError(f"cannot read decision file {path}: {err}") from None
 
 
@@ -187,9 +193,8 @@ def aggregate(paths: list[str]) -> None:
     for p in paths:
         rows = _rows(p)
         decisions += [r for r in rows if "decision" in r]
-        end = next((r["end"] for r in rows if "end" in r), {})
-        if "makespan" in end:
-            makespans.append(end["makespan"])
+        # a file may hold several runs, concatenated: every end line counts
+        makespans += [r["end"]["makespan"] for r in rows if "makespan" in r.get("end", {})]
     if not decisions:
         raise HindschedError("no decisions in the files")
     out: dict[str, Any] = {"files": len(paths), "runs_finished": len(makespans)}
@@ -211,6 +216,25 @@ def aggregate(paths: list[str]) -> None:
     print(json.dumps(out))
 
 
+def runs(paths: list[str], label: str | None) -> None:
+    """The finished runs of decision files (several runs per file allowed) as the records
+    of a runs.jsonl (case, method, run, makespan) on stdout, for benchmarks/paired.py;
+    ``label`` names the method instead of the config's label."""
+    for p in paths:
+        head: dict[str, Any] = {}
+        for r in _rows(p):
+            if "header" in r:
+                head = r["header"]
+            elif "end" in r and "makespan" in r["end"] and head:
+                row = {
+                    "case": head["case"],
+                    "method": label or head["method"],
+                    "run": head["run"],
+                    "makespan": r["end"]["makespan"],
+                }
+                print(json.dumps(row))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("config", nargs="?")
@@ -225,8 +249,15 @@ def main() -> None:
     parser.add_argument(
         "--aggregate", nargs="+", help="one summary over decision files (runs of one method)"
     )
+    parser.add_argument(
+        "--runs", nargs="+", help="the finished runs of decision files, as runs.jsonl lines"
+    )
+    parser.add_argument("--label", help="with --runs: the method's name in those lines")
     args = parser.parse_args()
     try:
+        if args.runs:
+            runs(args.runs, args.label)
+            return
         if args.report:
             report(args.report)
             return

@@ -165,12 +165,12 @@ def test_until_a_call_is_measured_ho_reserves_a_root_solves_overhead(monkeypatch
 
     from hindsched.searches import ho as ho_module
 
-    reserved: list[float] = []
+    reserved: list[tuple[float, float, float]] = []
 
     class Spy(ho_module._Run):
         def iterate(self, node, mitigate, prevent):
             if node is not self.tree.root and not reserved:
-                reserved.append(self._overhead())
+                reserved.append((self._overhead(), self.overhead_s, self.seen_root_overhead_s))
             return super().iterate(node, mitigate, prevent)
 
     monkeypatch.setattr(ho_module, "_Run", Spy)
@@ -178,7 +178,12 @@ def test_until_a_call_is_measured_ho_reserves_a_root_solves_overhead(monkeypatch
     ho = HindsightOptimization({**HO, "max_time_s": 600})
     ho._overheads = deque([(0.0, 0.125)], maxlen=ho_module._OVERHEAD_WINDOW)
     ho.decide(state, domain, _cpsat())
-    assert reserved == [0.125]
+    [(overhead, iteration_overhead, this_root)] = reserved
+    # no iteration overhead measured yet: the root solve's is reserved, the larger of the
+    # earlier decision's (0.125) and this decision's own root solve's (small on a quiet
+    # machine, larger on a loaded one)
+    assert iteration_overhead == 0.0
+    assert overhead == max(0.125, this_root) >= 0.125
 
 
 def test_ho_without_a_budget_measures_no_overheads():
