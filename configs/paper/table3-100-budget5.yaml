@@ -1,6 +1,6 @@
 name: table3-100-budget5
 description: >
-  table3-100.yaml's reactive and ho under a 5 s wall-clock budget per decision
+  table3-100.yaml's reactive, ho, mcts and lookahead under a 5 s wall-clock budget per decision
   (max_time_s, issue 13's anytime goal). Wall-clock budgets make the results depend
   on the machine and its load: not reproducible bit for bit, unlike table3-100.yaml.
   In the paper regime; table3-100-budget5-mild.yaml is the mild twin.
@@ -10,6 +10,8 @@ cases:
 searches:
   - {name: reactive, max_time_s: 5}
   - {name: ho, exploration_calls: 10, exploitation_calls: 30, max_time_s: 5}
+  - {name: mcts, iterations: 300, max_time_s: 5}
+  - {name: lookahead, max_time_s: 5}
 runs: 11
 scenarios: predefined
 proposed: ho
