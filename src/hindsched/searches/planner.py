@@ -148,44 +148,62 @@ class Planner:
         dispatch = Planner(self.domain, get_plugin("solver", "dispatch")({}))
         return dispatch.plan_many([request])[0]
 
-    def _cached(self, problem: SchedulingProblem, limit: float | None) -> bool:
-        """Whether the cache answers ``problem`` for a call of ``limit`` seconds: it
-        holds a schedule, and no deadline cut that schedule to less than half of
-        ``limit`` (a call with at least twice the time solves again)."""
-        if problem not in self._cache:
-            return False
+    def _lookup(
+        self, problem: SchedulingProblem, limit: float | None
+    ) -> tuple[Schedule | None, bool]:
+        """The cached schedule of ``problem`` (None if there is none), and whether it
+        answers a call of ``limit`` seconds: no deadline cut it to less than half of
+        ``limit`` (a call with at least twice the time solves again). One hash of the
+        problem when nothing was ever cut (the estimator's hot path)."""
+        schedule = self._cache.get(problem)
+        if schedule is None:
+            return None, False
+        if not self._cut:
+            return schedule, True
         cut = self._cut.get(problem)
-        return cut is None or (limit is not None and limit < _RESOLVE_FACTOR * cut)
+        return schedule, cut is None or (limit is not None and limit < _RESOLVE_FACTOR * cut)
+
+    def _store(
+        self,
+        problem: SchedulingProblem,
+        schedule: Schedule,
+        earlier: Schedule | None,
+        limit: float | None,
+    ) -> Schedule:
+        """Cache a new answer (or ``earlier``, the cut one it replaces, if that is better);
+        a limit below the solver's own is a deadline's, so a non-optimal answer to it is
+        marked cut short."""
+        self.calls += 1
+        if earlier is not None and _better(earlier, schedule):
+            schedule = earlier
+        self._cache[problem] = schedule
+        cuts = limit is not None and (self.time_limit_s is None or limit < self.time_limit_s)
+        if cuts and schedule.status != Status.OPTIMAL:
+            self._cut[problem] = max(limit, self._cut.get(problem, 0.0))
+        elif self._cut:
+            self._cut.pop(problem, None)
+        return schedule
 
     def _plan_many(self, requests: Sequence[Request], limit: float | None) -> list[Plan | None]:
         problems = [determinize(r.state, self.domain, r.failing, r.forbidden) for r in requests]
-        # a limit below the solver's own is a deadline's: what it gives may be cut short
-        cuts = limit is not None and (self.time_limit_s is None or limit < self.time_limit_s)
-        jobs: dict[SchedulingProblem, Schedule | None] = {}
+        jobs: dict[SchedulingProblem, tuple[Schedule | None, Schedule | None]] = {}
         for r, problem in zip(requests, problems, strict=True):
-            if problem in jobs or self._cached(problem, limit):
+            if problem in jobs:
                 self.hits += 1
                 continue
-            earlier = self._cache.get(problem)  # cut short: the new call starts from it
-            if earlier is not None and earlier.has_solution:
-                jobs[problem] = earlier
-            else:
-                jobs[problem] = r.warm_start.shifted(-r.state.time) if r.warm_start else None
+            earlier, fresh = self._lookup(problem, limit)
+            if fresh:
+                self.hits += 1
+                continue
+            hint = r.warm_start.shifted(-r.state.time) if r.warm_start is not None else None
+            jobs[problem] = (earlier, _start(earlier, hint))
         if jobs:
-            batch = [(p, hint, limit) for p, hint in jobs.items()]
+            batch = [(p, hint, limit) for p, (_, hint) in jobs.items()]
             for (problem, _, _), schedule in zip(
                 batch, self.pool.solve(self.solver, batch), strict=True
             ):
-                self.calls += 1
                 self.solve_time_s += schedule.wall_time_s
-                earlier = self._cache.get(problem)
-                if earlier is not None and _better(earlier, schedule):
-                    schedule = earlier
-                self._cache[problem] = schedule
-                if cuts and schedule.status != Status.OPTIMAL:
-                    self._cut[problem] = max(limit, self._cut.get(problem, 0.0))
-                else:
-                    self._cut.pop(problem, None)
+                self._store(problem, schedule, jobs[problem][0], limit)
         plans: list[Plan | None] = []
         for r, problem in zip(requests, problems, strict=True):
             schedule = self._cache[problem]
@@ -199,16 +217,12 @@ class Planner:
     def makespan(self, state: State) -> float | None:
         """The optimistic makespan from ``state`` (absolute time), without a trajectory."""
         problem = determinize(state, self.domain)
-        if not self._cached(problem, self.time_limit_s):
-            earlier = self._cache.get(problem)  # cut short by a deadline: start from it
-            hint = earlier if earlier is not None and earlier.has_solution else None
-            schedule = self.solver.solve(problem, hint, self.time_limit_s)
-            self._cache[problem] = schedule
-            self._cut.pop(problem, None)
-            self.calls += 1
-        else:
-            schedule = self._cache[problem]
+        schedule, fresh = self._lookup(problem, self.time_limit_s)
+        if fresh:
             self.hits += 1
+        else:
+            solved = self.solver.solve(problem, _start(schedule, None), self.time_limit_s)
+            schedule = self._store(problem, solved, schedule, self.time_limit_s)
         if not schedule.has_solution or schedule.makespan is None:
             return None
         return float(state.time + schedule.makespan)
@@ -221,6 +235,11 @@ class Planner:
 
 
 _RESOLVE_FACTOR = 2.0  # a cut schedule is solved again by a call with this much more time
+
+
+def _start(earlier: Schedule | None, hint: Schedule | None) -> Schedule | None:
+    """A new call's warm start: the cut-short schedule it replaces, else ``hint``."""
+    return earlier if earlier is not None and earlier.has_solution else hint
 
 
 def _better(a: Schedule, b: Schedule) -> bool:
