@@ -89,6 +89,19 @@ def test_file_form_round_trips(htn):
     assert parse_htn(dump_htn(htn)) == htn
 
 
+@settings(max_examples=100, deadline=None)
+@given(htns(), st.data())
+def test_edges_of_a_grown_network_that_shares_subtrees_are_those_of_a_fresh_copy(htn, data):
+    # a contingency replaces one leaf and keeps every other subtree object: the edges of
+    # the shared subtrees are remembered, and must be what a network of new objects gives
+    precedence_edges(htn)
+    task = data.draw(st.sampled_from(list(leaves(htn))))
+    grown = replace_leaf(htn, task, Seq((Leaf(task), Leaf(f"{task}/redo"))))
+    fresh = parse_htn(dump_htn(grown))
+    assert precedence_edges(grown) == precedence_edges(fresh)
+    assert closure(precedence_edges(grown), list(leaves(grown))) == precedence_pairs(grown)
+
+
 def test_replace_and_restrict():
     htn = Seq((Leaf("a"), Par((Leaf("b"), Leaf("c"))), Leaf("d")))
     grown = replace_leaf(htn, "b", Seq((Leaf("b"), Leaf("b2"))))

@@ -100,6 +100,27 @@ def test_unexplored_outcomes_can_be_valued_by_an_estimator():
     assert tree.select(0.05) is child(act_b, "failure")  # estimated, still unexplored
 
 
+def test_a_quick_estimate_is_the_makespan_of_the_estimator_solvers_plan():
+    from hindsched.solvers.dispatch import DispatchSolver
+
+    domain = Domain()
+    quick = Planner(domain, DispatchSolver({"rule": "eft"}))
+    tree = PolicyTree(State.initial(chain()), domain)
+    plan = Planner(domain, CpSatSolver()).plan(tree.root.state)
+    tree.integrate(tree.root, plan.trajectory, plan.schedule)
+    states, stack = [], [tree.root]
+    while stack:  # every state of the tree: on the plan and its unexplored outcomes
+        node = stack.pop()
+        states.append(node.state)
+        stack += [c for a in node.children.values() for c in a.children.values()]
+    assert len(states) > 3
+    for state in states:
+        planned = Planner(domain, DispatchSolver({"rule": "eft"})).plan(state)
+        assert quick.makespan(state) == (None if planned is None else planned.makespan)
+    calls = quick.calls
+    assert [quick.makespan(s) for s in states] and quick.calls == calls  # cached
+
+
 def test_contingencies_below_the_floor_are_not_selected():
     domain = Domain()
     planner = Planner(domain, CpSatSolver())

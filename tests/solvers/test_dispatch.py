@@ -56,3 +56,38 @@ def test_blocks_give_valid_schedules_or_none(problem):
         assert not check_schedule(problem, result)
     else:
         assert result.assignments == ()
+
+
+def _solved_makespan(solver, problem):
+    result = solver.solve(problem)
+    return result.makespan if result.has_solution else None
+
+
+@settings(max_examples=60, deadline=None)
+@given(scheduling_problems(max_tasks=8, max_agents=4))
+def test_makespan_without_a_schedule_is_the_solved_schedules(problem):
+    for rule in (*RULES, "best"):
+        solver = DispatchSolver({"rule": rule})
+        assert solver.makespan(problem) == _solved_makespan(solver, problem)
+
+
+@settings(max_examples=40, deadline=None)
+@given(blocked_problems(max_tasks=7))
+def test_makespan_without_a_schedule_is_the_solved_schedules_with_blocks(problem):
+    solver = DispatchSolver({"rule": "eft"})
+    assert solver.makespan(problem) == _solved_makespan(solver, problem)
+
+
+def test_makespan_of_zero_length_tasks_is_the_left_shifted_schedules():
+    # b and c take no time; the left shift may start c before b (same start and end,
+    # sorted by name): the quick path must not trust the placements there
+    p = SchedulingProblem(
+        ("R1", "R2"),
+        ("a", "c", "b"),
+        (((0, 4),), ((1, 0),), ((0, 0), (1, 3))),
+        precedence=((0, 2), (2, 1)),
+    )
+    for rule in (*RULES, "best"):
+        solver = DispatchSolver({"rule": rule})
+        assert solver.makespan(p) == _solved_makespan(solver, p) is not None
+    assert DispatchSolver().makespan(SchedulingProblem((), (), ())) == 0

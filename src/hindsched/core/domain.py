@@ -164,6 +164,14 @@ class Domain:
                 return max(failed, key=lambda o: o.probability)
         return max(options, key=lambda o: (o.probability, o.nominal))
 
+    def planned_duration(
+        self, state: State, task: str, agent: str, failing: frozenset[Attempt] = frozenset()
+    ) -> int:
+        """How long :meth:`planned_outcome` lasts: what the determinized problem holds for
+        this mode (asked for every mode of every task of every determinization; a domain
+        that can say it without building the outcome overrides this)."""
+        return self.planned_outcome(state, task, agent, failing).duration
+
     def culprits(
         self, state: State, task: str, agent: str, outcome: Outcome
     ) -> tuple[Attempt, ...]:

@@ -89,24 +89,45 @@ def precedence_edges(node: Node) -> list[tuple[str, str]]:
     first (its sinks) are linked to the first tasks of the second (its sources);
     the rest follows by transitivity. Solvers get these edges.
     """
-    edges: list[tuple[str, str]] = []
-    _edges(node, edges)
-    return edges
+    return list(_edges(node)[2])
 
 
-def _edges(node: Node, edges: list[tuple[str, str]]) -> tuple[list[str], list[str]]:
-    """Append the edges inside ``node``; return its (sources, sinks)."""
+_EDGES: dict[int, tuple[Node, tuple[str, ...], tuple[str, ...], tuple[tuple[str, str], ...]]] = {}
+_EDGES_KEPT = 100_000  # subtrees remembered (a contingency's network shares all but one path)
+
+
+def _edges(node: Node) -> tuple[tuple[str, ...], tuple[str, ...], tuple[tuple[str, str], ...]]:
+    """``node``'s (sources, sinks, edges inside it), the edges in post-order. Remembered per
+    subtree object: a contingency replaces one leaf, and its network keeps every other
+    subtree, so only the path to that leaf is walked again."""
+    known = _EDGES.get(id(node))
+    if known is not None and known[0] is node:
+        return known[1], known[2], known[3]
     if isinstance(node, Leaf):
-        return [node.task], [node.task]
-    parts = [_edges(child, edges) for child in node.children]
-    parts = [p for p in parts if p[0]]
-    if not parts:
-        return [], []
-    if isinstance(node, Par):
-        return [t for p in parts for t in p[0]], [t for p in parts for t in p[1]]
-    for (_, sinks), (sources, _) in itertools.pairwise(parts):
-        edges.extend((a, b) for a in sinks for b in sources)
-    return parts[0][0], parts[-1][1]
+        result: tuple[tuple[str, ...], tuple[str, ...], tuple[tuple[str, str], ...]] = (
+            (node.task,),
+            (node.task,),
+            (),
+        )
+    else:
+        parts = [p for p in (_edges(child) for child in node.children) if p[0]]
+        if not parts:
+            result = ((), (), ())
+        elif isinstance(node, Par):
+            result = (
+                tuple(t for p in parts for t in p[0]),
+                tuple(t for p in parts for t in p[1]),
+                tuple(e for p in parts for e in p[2]),
+            )
+        else:
+            inner = [e for p in parts for e in p[2]]
+            for (_, sinks, _), (sources, _, _) in itertools.pairwise(parts):
+                inner.extend((a, b) for a in sinks for b in sources)
+            result = (parts[0][0], parts[-1][1], tuple(inner))
+    if len(_EDGES) >= _EDGES_KEPT:
+        _EDGES.clear()
+    _EDGES[id(node)] = (node, *result)
+    return result
 
 
 def replace_leaf(node: Node, task: str, new: Node) -> Node:

@@ -159,16 +159,20 @@ def determinize(
         state = state.with_problem(domain.anticipate(state, failing))
     problem = state.problem
     pinned = {t: a for t, a in failing if t in problem.task_index}
-    ids = [
-        t.id for t, ts in zip(problem.tasks, state.tasks, strict=True) if ts.phase is not Phase.DONE
+    pending = [
+        (t, ts)
+        for t, ts in zip(problem.tasks, state.tasks, strict=True)
+        if ts.phase is not Phase.DONE
     ]
+    ids = [t.id for t, _ in pending]
     index = {t: i for i, t in enumerate(ids)}
     agents = tuple(a.id for a in problem.agents)
     agent_index = problem.agent_index
+    planned = domain.planned_duration
     modes: list[tuple[tuple[int, int], ...]] = []
     running: list[int] = []
-    for i, task_id in enumerate(ids):
-        ts = state.of(task_id)
+    for i, (task, ts) in enumerate(pending):
+        task_id = task.id
         if ts.phase is Phase.RUNNING:
             assert ts.agent is not None and ts.start is not None
             best = _running_outcome(state, domain, task_id, ts.agent, ts.start, failing)
@@ -176,15 +180,10 @@ def determinize(
             modes.append(((agent_index[ts.agent], remaining),))
             running.append(i)
             continue
-        task = problem.task(task_id)
         allowed = [pinned[task_id]] if task_id in pinned else list(task.durations)
-        allowed = [a for a in allowed if (task_id, a) not in forbidden]
-        modes.append(
-            tuple(
-                (agent_index[a], domain.planned_outcome(state, task_id, a, failing).duration)
-                for a in allowed
-            )
-        )
+        if forbidden:
+            allowed = [a for a in allowed if (task_id, a) not in forbidden]
+        modes.append(tuple((agent_index[a], planned(state, task_id, a, failing)) for a in allowed))
     precedence = tuple((index[a], index[b]) for a, b in problem.edges if a in index and b in index)
     releases: list[tuple[int, int]] = []
     blocks: list[tuple[int, int, int]] = []

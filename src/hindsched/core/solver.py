@@ -87,6 +87,13 @@ class Solver:
                 result = given
         return _timed(result, self.name, time.perf_counter() - began)
 
+    def makespan(self, problem: SchedulingProblem, time_limit_s: float | None = None) -> int | None:
+        """The makespan of :meth:`solve`'s schedule of ``problem`` (None when it has none).
+        Estimators call this thousands of times per decision; a solver that can tell it
+        without building the schedule overrides it (the same number)."""
+        schedule = self.solve(problem, None, time_limit_s)
+        return schedule.makespan if schedule.has_solution else None
+
     def _solve(
         self, problem: SchedulingProblem, warm_start: Schedule | None, time_limit_s: float
     ) -> Schedule:

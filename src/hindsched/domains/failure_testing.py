@@ -241,6 +241,15 @@ class FailureTestingDomain(Domain):
         failed = tuple(c for c, _, a in risks if (c, a) in failing)
         return _outcome_for(d, risks, failed, self.options.max_joint_failures)
 
+    def planned_duration(
+        self, state: State, task: str, agent: str, failing: frozenset[Attempt] = frozenset()
+    ) -> int:
+        """An assembly task's nominal duration (its failure is latent); a test's as planned."""
+        t = state.problem.task(task)
+        if t.kind != TEST:
+            return t.durations[agent]
+        return self.planned_outcome(state, task, agent, failing).duration
+
     def culprits(
         self, state: State, task: str, agent: str, outcome: Outcome
     ) -> tuple[Attempt, ...]:

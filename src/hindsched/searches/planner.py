@@ -89,6 +89,7 @@ class Planner:
         # less time than the solver's own): a later request that has more time solves
         # again, warm-started from the cut schedule
         self._cut: dict[SchedulingProblem, float] = {}
+        self._makespans: dict[SchedulingProblem, int | None] = {}  # of :meth:`makespan`
         self.calls = 0
         self.hits = 0
         self.solve_time_s = 0.0
@@ -99,6 +100,7 @@ class Planner:
         """Forget cached schedules and counters."""
         self._cache.clear()
         self._cut.clear()
+        self._makespans.clear()
         self.calls = self.hits = 0
         self.solve_time_s = 0.0
 
@@ -154,7 +156,7 @@ class Planner:
         """The cached schedule of ``problem`` (None if there is none), and whether it
         answers a call of ``limit`` seconds: no deadline cut it to less than half of
         ``limit`` (a call with at least twice the time solves again). One hash of the
-        problem when nothing was ever cut (the estimator's hot path)."""
+        problem when nothing was ever cut."""
         schedule = self._cache.get(problem)
         if schedule is None:
             return None, False
@@ -215,17 +217,27 @@ class Planner:
         return plans
 
     def makespan(self, state: State) -> float | None:
-        """The optimistic makespan from ``state`` (absolute time), without a trajectory."""
+        """The optimistic makespan from ``state`` (absolute time), without a trajectory: a
+        plan's schedule when one is cached, else the solver's
+        :meth:`~hindsched.core.solver.Solver.makespan` (no schedule is built: the
+        estimator's hot path), cached apart from the plans."""
         problem = determinize(state, self.domain)
-        schedule, fresh = self._lookup(problem, self.time_limit_s)
-        if fresh:
-            self.hits += 1
+        value = self._makespans.get(problem, _UNSOLVED)
+        if value is _UNSOLVED:
+            schedule, fresh = self._lookup(problem, self.time_limit_s)
+            if fresh:
+                self.hits += 1
+            elif schedule is not None:  # cut short by a deadline: solve again, warm-started
+                solved = self.solver.solve(problem, _start(schedule, None), self.time_limit_s)
+                schedule = self._store(problem, solved, schedule, self.time_limit_s)
+            else:
+                self.calls += 1
+                value = self._makespans[problem] = self.solver.makespan(problem, self.time_limit_s)
+            if schedule is not None:
+                value = schedule.makespan if schedule.has_solution else None
         else:
-            solved = self.solver.solve(problem, _start(schedule, None), self.time_limit_s)
-            schedule = self._store(problem, solved, schedule, self.time_limit_s)
-        if not schedule.has_solution or schedule.makespan is None:
-            return None
-        return float(state.time + schedule.makespan)
+            self.hits += 1
+        return None if value is None else float(state.time + value)
 
     @property
     def hit_rate(self) -> float:
@@ -234,6 +246,7 @@ class Planner:
         return self.hits / total if total else 0.0
 
 
+_UNSOLVED = -1  # no makespan is cached (a makespan is never negative)
 _RESOLVE_FACTOR = 2.0  # a cut schedule is solved again by a call with this much more time
 
 

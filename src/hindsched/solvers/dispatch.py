@@ -49,6 +49,26 @@ class DispatchSolver(Solver):
     ) -> Schedule:
         return dispatch_schedule(problem, self.options.rule)
 
+    def makespan(self, problem: SchedulingProblem, time_limit_s: float | None = None) -> int | None:
+        """:meth:`solve`'s makespan without building its schedule where the rule's placements
+        are left-shifted already: no blocks and no zero-length task (each task then starts
+        at the latest end of its predecessors, its agent's previous task and its agent's
+        releases, where the left shift would put it)."""
+        if not problem.tasks or problem.blocks or problem.infeasibility() is not None:
+            return super().makespan(problem, time_limit_s)
+        rule = self.options.rule
+        best: int | None = None
+        for r in RULES if rule == "best" else (rule,):
+            placed = _place(problem, r)
+            if placed is None:
+                continue
+            if any(start == end for _, _, start, end in placed):
+                return super().makespan(problem, time_limit_s)
+            makespan = max(end for _, _, _, end in placed)
+            if best is None or makespan < best:
+                best = makespan
+        return best
+
 
 def dispatch_schedule(problem: SchedulingProblem, rule: str = "best") -> Schedule:
     """A schedule of ``problem`` built by ``rule`` (or the best of all rules)."""
@@ -76,8 +96,23 @@ def _tails(problem: SchedulingProblem) -> list[int]:
 
 
 def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
+    placed = _place(problem, rule)
+    if placed is None:
+        return Schedule(Status.UNKNOWN, solver="dispatch")
+    tasks, agents = problem.tasks, problem.agents
+    out = [Assignment(tasks[i], agents[k], start, end) for i, k, start, end in placed]
+    result = Schedule.from_assignments(Status.FEASIBLE, out, solver="dispatch")
+    if problem.blocks and check_schedule(problem, result):
+        # a block's first task on another agent ended before a running task: no repair
+        return Schedule(Status.UNKNOWN, solver="dispatch")
+    return result
+
+
+def _place(problem: SchedulingProblem, rule: str) -> list[tuple[int, int, int, int]] | None:
+    """Serial list scheduling by ``rule``: ``(task, agent, start, end)`` in the order placed,
+    or None when it gets stuck."""
     n = len(problem.tasks)
-    preds = problem.predecessors
+    modes = problem.modes
     succs = problem.successors
     tail = _tails(problem)
     agent_free = [0] * len(problem.agents)
@@ -88,10 +123,12 @@ def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
         blockers[k] += 1
         releases_of.setdefault(i, []).append(k)
     end = [-1] * n
-    missing = [len(p) for p in preds]
-    out: list[Assignment] = []
+    ready = [0] * n  # the latest end of a task's predecessors placed so far
+    missing = [len(p) for p in problem.predecessors]
+    out: list[tuple[int, int, int, int]] = []
+    blocks = problem.blocks
     blocks_on: list[list[tuple[int, int]]] = [[] for _ in problem.agents]
-    for k, a, u in problem.blocks:
+    for k, a, u in blocks:
         blocks_on[k].append((a, u))
     placed_on: list[list[int]] = [[] for _ in problem.agents]
     start_of = [0] * n
@@ -113,7 +150,7 @@ def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
     def first_of_blocks(i: int, start: int, d: int) -> int:
         """A block's first task ends no earlier than the tasks its agent already has
         before the block ends (they must not fall inside it)."""
-        for k, a, u in problem.blocks:
+        for k, a, u in blocks:
             if a == i:
                 for x in placed_on[k]:
                     if x != u and not (end[u] >= 0 and start_of[x] >= end[u]):
@@ -121,62 +158,72 @@ def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
         return start
 
     def place(i: int, k: int, start: int, d: int) -> None:
-        end[i] = start + d
+        finish = start + d
+        end[i] = finish
         start_of[i] = start
-        agent_free[k] = max(agent_free[k], start + d)
+        if finish > agent_free[k]:
+            agent_free[k] = finish
         placed_on[k].append(i)
-        out.append(Assignment(problem.tasks[i], problem.agents[k], start, start + d))
+        out.append((i, k, start, finish))
         for j in succs[i]:
             missing[j] -= 1
+            if finish > ready[j]:
+                ready[j] = finish
         for b in releases_of.get(i, ()):
             blockers[b] -= 1
-            release_end[b] = max(release_end[b], start + d)
+            release_end[b] = max(release_end[b], finish)
 
     running = set(problem.running)
     for i in problem.running:
-        k, d = problem.modes[i][0]
+        k, d = modes[i][0]
         if any(r != i for kk, r in problem.releases if kk == k):
-            return Schedule(Status.UNKNOWN, solver="dispatch")  # busy while it is down
+            return None  # busy while it is down
         place(i, k, 0, d)
     eligible = {i for i in range(n) if missing[i] == 0 and i not in running}
+    eft = rule == "eft"
     while eligible:
-        best_key: tuple[int, ...] | None = None
+        # the best (task, agent) by the rule's key, ties to the lower task, then agent
+        best: tuple[int, ...] | None = None
         choice = (-1, -1, 0, 0)
-        candidates = []
+        candidates: list[tuple[int, int, int, int]] = []
         for i in eligible:
-            ready = max((end[p] for p in preds[i]), default=0)
-            for k, d in problem.modes[i]:
+            r = ready[i]
+            for k, d in modes[i]:
                 if blockers[k]:
                     continue
-                start = max(ready, agent_free[k], release_end[k])
-                if problem.blocks:
+                start = agent_free[k]
+                if start < r:
+                    start = r
+                if start < release_end[k]:
+                    start = release_end[k]
+                if blocks:
                     fitted = fit(i, k, first_of_blocks(i, start, d), d)
                     if fitted is None:
                         continue
                     start = fitted
-                candidates.append((i, k, start, d))
-        if not candidates:
-            return Schedule(Status.UNKNOWN, solver="dispatch")
-        if rule != "eft":
+                if eft:
+                    key = (start + d, -tail[i], i, k)
+                    if best is None or key < best:
+                        best = key
+                        choice = (i, k, start, d)
+                else:
+                    candidates.append((i, k, start, d))
+        if not eft:
+            if not candidates:
+                return None
             earliest = min(c[2] for c in candidates)
-            candidates = [c for c in candidates if c[2] == earliest]
-        for i, k, start, d in candidates:
-            if rule == "eft":
-                key = (start + d, -tail[i], i, k)
-            elif rule == "mwkr":
-                key = (-tail[i], start + d, i, k)
-            else:
-                key = (d, start + d, i, k)
-            if best_key is None or key < best_key:
-                best_key, choice = key, (i, k, start, d)
+            for i, k, start, d in candidates:
+                if start != earliest:
+                    continue
+                key = (-tail[i], start + d, i, k) if rule == "mwkr" else (d, start + d, i, k)
+                if best is None or key < best:
+                    best, choice = key, (i, k, start, d)
+        if best is None:
+            return None
         i, k, start, d = choice
         place(i, k, start, d)
         eligible.discard(i)
         eligible.update(j for j in succs[i] if missing[j] == 0)
     if len(out) < n:
-        return Schedule(Status.UNKNOWN, solver="dispatch")
-    result = Schedule.from_assignments(Status.FEASIBLE, out, solver="dispatch")
-    if problem.blocks and check_schedule(problem, result):
-        # a block's first task on another agent ended before a running task: no repair
-        return Schedule(Status.UNKNOWN, solver="dispatch")
-    return result
+        return None
+    return out
