@@ -117,6 +117,33 @@ def test_mcts_stops_at_its_time_budget_with_an_action():
     apply_action(state, d.action)  # valid
 
 
+def test_mcts_begins_no_iteration_the_longest_so_far_would_carry_past_its_budget(monkeypatch):
+    import hindsched.searches.mcts as mcts_module
+
+    class Clock:  # a stand-in clock: every iteration takes one second of it
+        now = 0.0
+
+        @classmethod
+        def perf_counter(cls):
+            return cls.now
+
+    iterate = MCTS._iterate
+
+    def slow(self, root, domain):
+        iterate(self, root, domain)
+        Clock.now += 1.0
+
+    monkeypatch.setattr(mcts_module, "time", Clock)
+    monkeypatch.setattr(MCTS, "_iterate", slow)
+    state, domain = State.initial(mitigation_problem(0.3)), Fixable()
+    d = MCTS({"iterations": 100, "max_time_s": 2.5}).decide(state, domain, None)
+    # after two iterations (2 s) a third would end at 3 s, past the 2.5 s budget
+    assert d.stats["iterations"] == 2 and d.stats["used_s"] == 2.0 <= 2.5
+    first = MCTS({"iterations": 100, "max_time_s": 0.5}).decide(state, domain, None)
+    assert first.stats["iterations"] == 1  # the first always runs
+    apply_action(state, first.action)  # valid
+
+
 def test_a_reused_tree_decides_as_well_as_a_fresh_one_with_the_same_total_budget():
     problem, domain = mitigation_problem(0.3), Fixable()
     mcts = MCTS({"iterations": 200})

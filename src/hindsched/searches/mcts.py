@@ -21,8 +21,9 @@ action returned follows the most visited choices from the root; with
 ``reuse_tree`` the subtree of the state reached is kept for the next decision
 (its statistics carry over; each decision still runs ``iterations`` new ones).
 
-Anytime (issue 13): under ``max_time_s`` the search stops after the iteration in
-which the budget ran out and returns the most visited action so far; stats
+Anytime (issue 13): under ``max_time_s`` the search begins no iteration that the
+longest one so far would carry past the budget (the first always runs) and returns
+the most visited action so far; stats
 report ``budget_s``, ``used_s`` and ``unexplored`` (iterations left), and
 ``alternatives`` lists the root joint actions compared, chosen first.
 """
@@ -164,11 +165,14 @@ class MCTS(Search):
         root = self._root_for(state, domain)
         carried = root.visits
         done = 0
+        longest = 0.0  # the longest iteration so far: one that cannot end in time is not begun
         while done < self.options.iterations:
+            start = time.perf_counter()
+            if done and deadline is not None and start + longest > deadline:
+                break
             self._iterate(root, domain)
             done += 1
-            if deadline is not None and time.perf_counter() > deadline:
-                break
+            longest = max(longest, time.perf_counter() - start)
         chosen = self._best(root)
         self._last = (domain, chosen) if self.options.reuse_tree else None
         action = make_action(chosen.assigned)
