@@ -141,7 +141,20 @@ def test_mcts_begins_no_iteration_the_longest_so_far_would_carry_past_its_budget
     assert d.stats["iterations"] == 2 and d.stats["used_s"] == 2.0 <= 2.5
     first = MCTS({"iterations": 100, "max_time_s": 0.5}).decide(state, domain, None)
     assert first.stats["iterations"] == 1  # the first always runs
+    assert first.action  # nothing runs: an action that starts work (see the next test)
     apply_action(state, first.action)  # valid
+
+
+@pytest.mark.parametrize("iterations", [1, 2, 3, 5, 8])
+def test_mcts_never_leaves_the_cell_idle_when_nothing_runs(iterations):
+    # with few iterations the most visited path ends at a choice never expanded: the agents
+    # left are decided by the rollout policy that valued it, so work starts
+    state, domain = State.initial(mitigation_problem(0.3)), Fixable()
+    for seed in range(4):
+        for policy in ("safe", "dispatch", "random"):
+            options = {"iterations": iterations, "seed": seed, "rollout": policy}
+            d = MCTS(options).decide(state, domain, None)
+            assert d.action and apply_action(state, d.action).running
 
 
 def test_a_reused_tree_decides_as_well_as_a_fresh_one_with_the_same_total_budget():

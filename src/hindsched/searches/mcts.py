@@ -44,7 +44,7 @@ from hindsched.core.options import PluginOptions
 from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
-from hindsched.searches.rollout import rollout
+from hindsched.searches.rollout import greedy_action, policy_action, rollout
 
 __all__ = ["MCTS", "MCTSOptions"]
 
@@ -176,6 +176,20 @@ class MCTS(Search):
         chosen = self._best(root)
         self._last = (domain, chosen) if self.options.reuse_tree else None
         action = make_action(chosen.assigned)
+        if chosen.agents:
+            # the search stopped at a choice it never expanded: that node's value is its
+            # rollout's, whose policy decides for the agents left
+            action = policy_action(
+                state,
+                domain,
+                self._rng,
+                self.options.rollout,
+                chosen.assigned,
+                chosen.waited,
+                self._costs,
+            )
+        if not action and not state.running:
+            action = greedy_action(state)  # as a rollout does: the cell never idles
         expected = chosen.mean if chosen.visits else root.mean
         used = time.perf_counter() - began
         stats = {

@@ -38,6 +38,7 @@ __all__ = [
     "ROLLOUT_POLICIES",
     "expected_cost",
     "greedy_action",
+    "policy_action",
     "random_action",
     "rollout",
     "safe_action",
@@ -267,7 +268,7 @@ def rollout(
     for _ in range(100_000):
         if state.is_goal:
             return state.time
-        action = _policy_action(state, domain, rng, policy, taken, idle_now, cache)
+        action = policy_action(state, domain, rng, policy, taken, idle_now, cache)
         taken, idle_now = [], set()
         state = apply_action(state, action, check=False)
         for task, agent in action:
@@ -290,15 +291,17 @@ def _unplanned(state: State, planned: dict[str, Outcome]) -> list[tuple[str, str
     return [(t, a) for t, a, _ in state.running if t not in planned]
 
 
-def _policy_action(
+def policy_action(
     state: State,
     domain: Domain,
     rng: random.Random,
     policy: str,
-    taken: Sequence[tuple[str, str]],
-    waiting: Collection[str],
-    cache: dict | None,
+    taken: Sequence[tuple[str, str]] = (),
+    waiting: Collection[str] = (),
+    cache: dict | None = None,
 ) -> Action:
+    """The rollout ``policy``'s action at ``state``, ``taken`` already chosen and the agents
+    in ``waiting`` starting nothing."""
     if policy == "safe":
         return safe_action(state, domain, taken, waiting, cache)
     if policy == "random":
