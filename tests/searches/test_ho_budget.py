@@ -73,3 +73,5 @@ def test_a_decision_reports_the_time_no_call_limit_covers():
     d = ho.decide(state, domain, _solver())
     assert d.stats["setup_s"] >= 0 and d.stats["tail_s"] >= 0
     assert d.stats["setup_s"] + d.stats["tail_s"] <= d.stats["used_s"]
+    # the low-level calls' own time, one worker: within the decision's, not all of it
+    assert 0 < d.stats["solver_s"] < d.stats["used_s"] and d.stats["solver_calls"] > 0

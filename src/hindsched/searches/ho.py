@@ -229,7 +229,7 @@ class HindsightOptimization(Search):
             return self._decide_on_scenarios(state, domain, solver)
         began = time.perf_counter()
         planner = self._planner_for(domain, solver)
-        calls0, hits0 = planner.calls, planner.hits
+        calls0, hits0, solving0 = planner.calls, planner.hits, planner.solve_time_s
         tree = self._tree_for(state, domain)
         run = _Run(self.options, tree, planner, began)
         if self.options.reuse_budget:
@@ -260,6 +260,7 @@ class HindsightOptimization(Search):
             **run.counts,
             "solver_calls": planner.calls - calls0,
             "cache_hits": planner.hits - hits0,
+            "solver_s": round(planner.solve_time_s - solving0, 4),
             "tree_states": tree.state_nodes,
             "tree_actions": tree.action_nodes,
             "root_actions": len(tree.root.children),
@@ -289,7 +290,7 @@ class HindsightOptimization(Search):
     def _decide_on_scenarios(self, state: State, domain: Domain, solver: Solver) -> Decision:
         began = time.perf_counter()
         planner = self._planner_for(domain, solver)
-        calls0, hits0 = planner.calls, planner.hits
+        calls0, hits0, solving0 = planner.calls, planner.hits, planner.solve_time_s
         followed = self._follow(state)
         if followed is not None:
             return followed
@@ -311,6 +312,7 @@ class HindsightOptimization(Search):
             **ev.counts,
             "solver_calls": planner.calls - calls0,
             "cache_hits": planner.hits - hits0,
+            "solver_s": round(planner.solve_time_s - solving0, 4),
             "candidates": len(ev.candidates),
             "scenarios": ev.done,
             "confirmed_on": ev.confirmed,
