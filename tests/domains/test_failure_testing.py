@@ -237,20 +237,12 @@ def test_planned_outcome_of_a_test_is_success_unless_told_otherwise():
     planned = d.planned_outcome(state, test.id, "Tester", told)
     assert planned.label == FAILURE and planned.detail == (covers[0],)
     assert planned in d.outcomes(state, test.id, "Tester")
-
-
-def test_planned_duration_is_the_planned_outcomes_for_every_mode():
-    d = domain(tasks=50)
-    problem = d.generate()
-    test, covers = covered_test(problem)
-    agents = {c: robot_of(problem.task(c)) for c in test.attrs["covers"]}
-    state = with_done(State.initial(problem), agents)
-    told = frozenset({(covers[0], agents[covers[0]])})
+    # the duration the determinized problem holds, for every mode: the planned outcome's
     for failing in (frozenset(), told):
         for t in problem.tasks:
             for a in t.durations:
-                planned = d.planned_outcome(state, t.id, a, failing).duration
-                assert d.planned_duration(state, t.id, a, failing) == planned
+                expected = d.planned_outcome(state, t.id, a, failing).duration
+                assert d.planned_duration(state, t.id, a, failing) == expected
 
 
 @pytest.mark.parametrize(
