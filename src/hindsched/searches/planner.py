@@ -222,8 +222,11 @@ class Planner:
         :meth:`~hindsched.core.solver.Solver.makespan` (no schedule is built: the
         estimator's hot path), cached apart from the plans."""
         problem = determinize(state, self.domain)
-        value = self._makespans.get(problem, _UNSOLVED)
-        if value is _UNSOLVED:
+        value: int | None
+        if problem in self._makespans:
+            self.hits += 1
+            value = self._makespans[problem]
+        else:
             schedule, fresh = self._lookup(problem, self.time_limit_s)
             if fresh:
                 self.hits += 1
@@ -235,8 +238,6 @@ class Planner:
                 value = self._makespans[problem] = self.solver.makespan(problem, self.time_limit_s)
             if schedule is not None:
                 value = schedule.makespan if schedule.has_solution else None
-        else:
-            self.hits += 1
         return None if value is None else float(state.time + value)
 
     @property
@@ -246,7 +247,6 @@ class Planner:
         return self.hits / total if total else 0.0
 
 
-_UNSOLVED = -1  # no makespan is cached (a makespan is never negative)
 _RESOLVE_FACTOR = 2.0  # a cut schedule is solved again by a call with this much more time
 
 
