@@ -16,6 +16,10 @@ from hindsched.searches.reactive import Reactive
 from hindsched.solvers.cpsat import CpSatSolver
 from hindsched.solvers.dispatch import DispatchSolver
 
+# a work limit, not a wall-clock one: the same answers on a loaded machine (0.2 s of wall
+# clock per call once found no schedule under CI's load)
+WORK_LIMITED = {"time_limit_s": 30, "max_deterministic_time": 0.2, "workers": 1}
+
 
 def run(domain, problem, scenario, solver=None, search=None) -> RunResult:
     result = simulate(problem, domain, search or Reactive(), solver or DispatchSolver(), scenario)
@@ -135,8 +139,7 @@ def test_reactive_with_cpsat_finishes(domain, scenario):
     problem = domain.generate()
     if isinstance(scenario, str):
         scenario = next(s for s in evaluation_scenarios(problem) if s.name.startswith(scenario))
-    solver = CpSatSolver({"time_limit_s": 0.2, "workers": 1})
-    result = run(domain, problem, scenario, solver, Reactive({"time_limit_s": 0.2}))
+    result = run(domain, problem, scenario, CpSatSolver(WORK_LIMITED), Reactive())
     assert result.failures
     if isinstance(domain, IncapacitatedDomain):
         assert_incapacitated_contingencies_follow_the_draws(result, scenario)
@@ -180,7 +183,7 @@ def test_many_scenarios_with_cpsat(domain):
     else:
         scenarios = random_scenarios(0, 30)
         follow = assert_incapacitated_contingencies_follow_the_draws
-    solver = CpSatSolver({"time_limit_s": 0.2, "workers": 1})
+    solver = CpSatSolver(WORK_LIMITED)
     for scenario in scenarios:
-        result = run(domain, problem, scenario, solver, Reactive({"time_limit_s": 0.2}))
+        result = run(domain, problem, scenario, solver, Reactive())
         follow(result, scenario)
