@@ -23,9 +23,9 @@ action returned follows the most visited choices from the root; with
 
 Anytime (issue 13): under ``max_time_s`` the search begins no iteration that the
 longest one so far would carry past the budget (the first always runs) and returns
-the most visited action so far; stats
-report ``budget_s``, ``used_s`` and ``unexplored`` (iterations left), and
-``alternatives`` lists the root joint actions compared, chosen first.
+the most visited action so far; stats report ``budget_s``, ``used_s`` and
+``unexplored`` (iterations left), and ``alternatives`` lists the root joint actions
+compared, chosen first.
 """
 
 from __future__ import annotations
