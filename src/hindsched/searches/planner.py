@@ -15,6 +15,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 from hindsched.core.domain import Attempt, Domain
 from hindsched.core.plugins import get_plugin
@@ -222,10 +223,10 @@ class Planner:
         :meth:`~hindsched.core.solver.Solver.makespan` (no schedule is built: the
         estimator's hot path), cached apart from the plans."""
         problem = determinize(state, self.domain)
-        value: int | None
-        if problem in self._makespans:
+        known = self._makespans.get(problem, _UNSOLVED)  # one hash of the problem on a hit
+        if known is not _UNSOLVED:
             self.hits += 1
-            value = self._makespans[problem]
+            value = cast("int | None", known)
         else:
             schedule, fresh = self._lookup(problem, self.time_limit_s)
             if fresh:
@@ -247,6 +248,7 @@ class Planner:
         return self.hits / total if total else 0.0
 
 
+_UNSOLVED = object()  # no makespan is cached for a problem
 _RESOLVE_FACTOR = 2.0  # a cut schedule is solved again by a call with this much more time
 
 
