@@ -125,7 +125,13 @@ def measure(args: argparse.Namespace) -> None:
             end = {"stopped_after": timed.count}
         else:
             errors = check_execution(result)
-            end = {"makespan": result.makespan, "decisions": result.decisions, "errors": errors}
+            end = {
+                "makespan": result.makespan,
+                "decisions": result.decisions,
+                "errors": errors,
+                # garbage collection made up for after the decisions, outside their wall_s
+                "collection_s": round(sum(s.get("collection_s", 0.0) for s in result.stats), 2),
+            }
         finally:
             close = getattr(inner, "close", None)
             if close is not None:

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
+from hindsched.core import collection
 from hindsched.core.errors import ConfigError, HindschedError, InputError
 from hindsched.core.plugins import KINDS, get_plugin, registry
 from hindsched.core.problem_file import write_atomic
@@ -142,9 +143,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     for label in setup.searches:
         search = _budgeted(setup, label, args.budget)
         try:
-            out["searches"][label] = runs.decision_json(
-                search.decide(state, setup.domain, setup.solver_for(label))
-            )
+            with collection.held():  # the collection due runs after the decision
+                decision = search.decide(state, setup.domain, setup.solver_for(label))
+            out["searches"][label] = runs.decision_json(decision)
         finally:
             close = getattr(search, "close", None)
             if close is not None:

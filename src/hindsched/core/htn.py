@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from hindsched.core.errors import ProblemError
@@ -36,18 +36,42 @@ class Leaf:
     task: str
 
 
+class _Inner:
+    """A node with children. Its hash is computed once, when it is made: problems (and so
+    states) hash their network, and a contingency's network shares every subtree but one
+    path with its parent's, whose hashes it reuses. The hash is never pickled (string
+    hashes differ between processes)."""
+
+    __slots__ = ()
+    children: tuple[Node, ...]
+    _hash: int
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_hash", hash((type(self).__name__, self.children)))
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (self.children,))
+
+
 @dataclass(frozen=True, slots=True)
-class Seq:
+class Seq(_Inner):
     """Children done one after the other, left to right."""
 
     children: tuple[Node, ...]
+    _hash: int = field(init=False, repr=False, compare=False)
+    __hash__ = _Inner.__hash__  # in the class body, or the dataclass writes its own
 
 
 @dataclass(frozen=True, slots=True)
-class Par:
+class Par(_Inner):
     """Children with no ordering between them."""
 
     children: tuple[Node, ...]
+    _hash: int = field(init=False, repr=False, compare=False)
+    __hash__ = _Inner.__hash__  # in the class body, or the dataclass writes its own
 
 
 Node = Leaf | Seq | Par
@@ -131,10 +155,13 @@ def _edges(node: Node) -> tuple[tuple[str, ...], tuple[str, ...], tuple[tuple[st
 
 
 def replace_leaf(node: Node, task: str, new: Node) -> Node:
-    """Return ``node`` with the leaf of ``task`` replaced by ``new``."""
+    """Return ``node`` with the leaf of ``task`` replaced by ``new``; every subtree without
+    that leaf is kept as it is (the same object)."""
     if isinstance(node, Leaf):
         return new if node.task == task else node
     children = tuple(replace_leaf(c, task, new) for c in node.children)
+    if all(c is old for c, old in zip(children, node.children, strict=True)):
+        return node
     return type(node)(children)
 
 

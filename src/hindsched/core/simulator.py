@@ -5,7 +5,10 @@ search is called on the current state and its joint action is checked and
 started; each started task's outcome is drawn from the scenario (common random
 numbers) through the domain, and the clock moves to the next end, where the
 domain's contingency function applies. Planning time does not advance
-simulated time. The search never sees the drawn outcomes.
+simulated time. The search never sees the drawn outcomes. A search decides with
+automatic garbage collection held off (:mod:`hindsched.core.collection`); the
+collection due meanwhile runs after the decision, and its seconds are the decision's
+``collection_s`` stat.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from hindsched.core import collection
 from hindsched.core.domain import Domain, Outcome, Scenario
 from hindsched.core.dynamics import Event, apply_action, complete, make_action
 from hindsched.core.errors import InvalidActionError
@@ -97,11 +101,12 @@ def simulate(
         if state.is_goal:
             break
         if _can_assign(state):
-            began = time.perf_counter()
-            decision = search.decide(state, domain, solver)
-            result.planning_time_s.append(time.perf_counter() - began)
+            with collection.held() as hold:
+                began = time.perf_counter()
+                decision = search.decide(state, domain, solver)
+                result.planning_time_s.append(time.perf_counter() - began)
             result.decisions += 1
-            result.stats.append(dict(decision.stats))
+            result.stats.append({**decision.stats, "collection_s": hold.catch_up_s})
             action = make_action(decision.action)
             try:
                 state = apply_action(state, action)
