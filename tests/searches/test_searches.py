@@ -9,8 +9,10 @@ from hindsched.core.dynamics import make_action
 from hindsched.core.model import Task
 from hindsched.core.plugins import registry
 from hindsched.core.scheduling import determinize
+from hindsched.core.search import WALL_CLOCK_STATS
 from hindsched.core.simulator import check_execution, simulate
 from hindsched.core.state import State
+from hindsched.searches import ho as ho_module
 from hindsched.searches.ho import HindsightOptimization
 from hindsched.searches.reactive import Reactive
 from hindsched.searches.scenarios import sample_scenarios
@@ -172,3 +174,48 @@ def test_a_reused_tree_carries_over_to_the_state_reached():
         {"exploration_calls": 4, "exploitation_calls": 8, "reuse_tree": False, "value": "tree"}
     ).decide(reached.state, domain, solver())
     assert fresh.action == second.action
+
+
+def _held(tree) -> int:
+    """Nodes of a policy tree still held out of selection."""
+    count, stack = 0, [tree.root]
+    while stack:
+        node = stack.pop()
+        count += node.held
+        for act in node.children.values():
+            stack.extend(act.children.values())
+    return count
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_ho_with_leaves_solved_together_gives_the_same_decision_on_any_workers(seed, monkeypatch):
+    domain = registry()["domain"]["failure_testing"].cls(
+        {"regime": "paper", "assemblies": 1, "tasks": 10, "seed": seed}
+    )
+    problem = domain.generate()
+    rounds: list[int] = []
+    together = ho_module._Run.recover_together
+
+    def counted(self, nodes):
+        rounds.append(len(nodes))
+        return together(self, nodes)
+
+    monkeypatch.setattr(ho_module._Run, "recover_together", counted)
+    deterministic = CpSatSolver({"workers": 1, "max_deterministic_time": 0.2, "time_limit_s": 30})
+    options = {"exploration_calls": 2, "exploitation_calls": 8, "exploit_leaves": 2}
+    one = HindsightOptimization(options)
+    serial = one.decide(State.initial(problem), domain, deterministic)
+    assert rounds and set(rounds) == {2}  # leaves were solved two at a time
+    pooled = HindsightOptimization({**options, "workers": 2})
+    try:
+        parallel = pooled.decide(State.initial(problem), domain, deterministic)
+    finally:
+        pooled.close()
+    assert serial.action == parallel.action
+    assert serial.expected_makespan == parallel.expected_makespan
+    exact = {k: v for k, v in serial.stats.items() if k not in WALL_CLOCK_STATS}
+    assert exact == {k: v for k, v in parallel.stats.items() if k not in WALL_CLOCK_STATS}
+    assert serial.stats["recovery"] == options["exploitation_calls"]
+    assert _held(one._tree) == 0  # nothing stays out of selection for the next decision
+    result = simulate(problem, domain, HindsightOptimization(options), deterministic, Scenario(1))
+    assert check_execution(result) == []

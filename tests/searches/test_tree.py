@@ -128,3 +128,24 @@ def test_contingencies_below_the_floor_are_not_selected():
     plan = planner.plan(tree.root.state)
     tree.integrate(tree.root, plan.trajectory, plan.schedule)
     assert tree.select(0.05) is None  # the likeliest contingency has probability 0.35
+
+
+def test_a_held_leaf_is_not_selected_again_and_costs_do_not_move(grown):
+    tree, planner = grown
+    first = tree.select(0.05)
+    costs = (tree.root.cost, [a.cost for a in tree.root.children.values()])
+    tree.hold(first)
+    second = tree.select(0.05)
+    assert second is not None and second is not first and not second.explored
+    assert (tree.root.cost, [a.cost for a in tree.root.children.values()]) == costs
+    tree.hold(second)
+    held = {id(first), id(second)}
+    third = tree.select(0.05)
+    assert third is None or id(third) not in held
+    # integrating a held leaf's plan releases it; releasing the other puts it back
+    plan = planner.plan(first.state, warm_start=first.parent.schedule)
+    tree.integrate(first, plan.trajectory, plan.schedule)
+    assert not first.held and first.explored
+    tree.release(second)
+    assert not second.held
+    assert tree.select(0.05) is not None  # selectable again (it is unexplored)

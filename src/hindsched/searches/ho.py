@@ -113,6 +113,13 @@ class HOOptions(PluginOptions):
         default=None, gt=0, description="solver time limit per call (default: the solver's)"
     )
     workers: int = Field(default=1, ge=1, description="processes for independent solver calls")
+    exploit_leaves: int = Field(
+        default=1,
+        ge=1,
+        description="exploitation: leaves selected together, their recovery calls solved in "
+        "one round (side by side when workers > 1) and integrated in selection order; the "
+        "decision depends on it, never on workers (1: the paper's one leaf per iteration)",
+    )
     max_time_s: float | None = Field(
         default=None, gt=0, description="stop a decision's search after this wall time"
     )
@@ -476,12 +483,48 @@ class _Run:
             if not self.o.recovery:
                 return
             while self.spent("recovery") < self.o.exploitation_calls and not self.out_of_time():
-                node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
-                if node is None:
+                left = self.o.exploitation_calls - self.spent("recovery")
+                nodes = self._select(min(self.o.exploit_leaves, left))
+                if not nodes:
                     return
-                self.recover(node)
+                if len(nodes) == 1:
+                    self.tree.release(nodes[0])
+                    self.recover(nodes[0])
+                else:
+                    self.recover_together(nodes)
         finally:
             self.ended = time.perf_counter()
+
+    def _select(self, count: int) -> list[StateNode]:
+        """Up to ``count`` leaves, each selected with the ones before held out."""
+        nodes: list[StateNode] = []
+        while len(nodes) < count:
+            node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
+            if node is None:
+                break
+            nodes.append(node)
+            if count > 1:
+                self.tree.hold(node)
+        return nodes
+
+    def recover_together(self, nodes: list[StateNode]) -> None:
+        """Recovery from several selected states in one round; plans integrated in
+        selection order."""
+        jobs = [
+            (
+                "recovery",
+                node,
+                Request(node.state, warm_start=node.parent.schedule if node.parent else None),
+            )
+            for node in nodes
+        ]
+        if self.tree.root.explored and not self._time_for(len(jobs)):
+            self.stopped = True  # the calls would outlast the budget: the decision ends here
+            for node in nodes:
+                self.tree.release(node)
+            return
+        self.counts["iterations"] += len(jobs)
+        self._solve_jobs(jobs)
 
     def phases(self) -> dict[str, float]:
         """Seconds before the first iteration (the tree reused or made) and after the last
@@ -522,7 +565,12 @@ class _Run:
         if not jobs or all(kind != "recovery" for kind, _, _ in jobs):
             # nothing will explore this state: take it out of selection
             tree.mark_dead(node)
-        first, began, solving = not root.explored, time.perf_counter(), self.planner.solve_time_s
+        self._solve_jobs(jobs)
+
+    def _solve_jobs(self, jobs: list[tuple[str, StateNode, Request]]) -> None:
+        """Solve one round of calls and integrate their plans in order."""
+        first = not self.tree.root.explored
+        began, solving = time.perf_counter(), self.planner.solve_time_s
         plans = self._plan_many([r for _, _, r in jobs])
         for (kind, start, _), plan in zip(jobs, plans, strict=True):
             self.counts[kind] += 1

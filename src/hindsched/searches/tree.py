@@ -35,6 +35,7 @@ class StateNode:
         "cost",
         "dead",
         "events",
+        "held",
         "parent",
         "path_prob",
         "prob",
@@ -60,6 +61,7 @@ class StateNode:
         self.visits = 0
         self.cost: float | None = float(state.time) if state.is_goal else None
         self.dead = False
+        self.held = False  # selected, its call not yet integrated: not selected again
         self.best_leaf: StateNode | None = None
         self.raw_estimate: float | None = None
         self.weight = 1.0  # how much this outcome moves its action's value (leaf priority)
@@ -189,6 +191,7 @@ class PolicyTree:
         are followed, new pairs expanded) and back the goal's cost up to the root. With
         ``kind`` (the mechanism that made it), every state node it went through counts it
         in ``calls`` (what a reused subtree already cost: :attr:`PolicyTree.inherited`)."""
+        start.held = False
         node = start
         visited: list[StateNode | ActionNode] = [node]
         new = shared = 0
@@ -240,7 +243,21 @@ class PolicyTree:
     def mark_dead(self, node: StateNode) -> None:
         """A state the solver found no plan from: never select it again."""
         node.dead = True
+        node.held = False
         self.backup(node)
+
+    def hold(self, node: StateNode) -> None:
+        """Take a selected leaf out of selection until its plan is integrated (or it is
+        released), so that the next :meth:`select` picks another: several leaves solved
+        together. Costs are untouched; only best leaves move."""
+        node.held = True
+        self.backup(node)
+
+    def release(self, node: StateNode) -> None:
+        """Back into selection (integrating a plan or marking it dead does this too)."""
+        if node.held:
+            node.held = False
+            self.backup(node)
 
     def backup(self, node: StateNode) -> None:
         """Recompute costs and best leaves from ``node`` up to the root (eq. 15)."""
@@ -262,7 +279,7 @@ class PolicyTree:
         scale = abs(self.root.cost) if self.root.cost and relative else 1.0
         while True:
             if not v.explored:
-                return v
+                return None if v.held else v
             options = [a for a in v.children.values() if a.best_leaf is not None]
             if not options:
                 return None
@@ -310,7 +327,7 @@ def _lower_bound(a: ActionNode, log_n: float, c: float) -> float:
 
 def _leaf_priority(child: StateNode) -> float:
     if not child.explored:
-        return child.priority
+        return -1.0 if child.held else child.priority
     return child.best_leaf.priority if child.best_leaf is not None else -1.0
 
 
@@ -384,8 +401,8 @@ def _update_action(act: ActionNode, floor: float = 0.0) -> None:
     best: StateNode | None = None
     for c in act.children.values():
         candidate = c if not c.explored else c.best_leaf
-        if candidate is None or candidate.path_prob < floor:
-            continue  # too unlikely to spend a solver call on
+        if candidate is None or candidate.held or candidate.path_prob < floor:
+            continue  # held, or too unlikely to spend a solver call on
         if best is None or candidate.priority > best.priority:
             best = candidate
     act.best_leaf = best
