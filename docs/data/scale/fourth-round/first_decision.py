@@ -1,10 +1,11 @@
 """Time ho's first decision on Table III's 100-task instance, and where the time goes.
 
-    python first_decision.py WORK ['{"workers": 2}']
+    python first_decision.py WORK ['{"workers": 2}' ['{"linearization_level": 0}']]
 
 `ho` (10 / 30 calls, defaults otherwise; the JSON adds options) decides once from the
 start state of `failure_testing` (paper regime, 4 assemblies cut to 100 tasks, seed 3),
-with cpsat (1 worker per call, 60 s wall cap) at `max_deterministic_time` WORK. Prints the
+with cpsat (1 worker per call, 60 s wall cap) at `max_deterministic_time` WORK (the
+second JSON: CP-SAT parameters, as the solver's `parameters` option). Prints the
 decision's wall and CPU time, its action and root costs (equal across code versions and
 worker counts: the search is deterministic under call budgets), and the wall time spent
 in a few functions (inclusive, so nested ones overlap) and in garbage collection.
@@ -61,7 +62,12 @@ def main():
     )
     state = State.initial(domain.generate())
     solver = CpSatSolver(
-        {"workers": 1, "time_limit_s": 60, "max_deterministic_time": float(sys.argv[1])}
+        {
+            "workers": 1,
+            "time_limit_s": 60,
+            "max_deterministic_time": float(sys.argv[1]),
+            "parameters": json.loads(sys.argv[3]) if len(sys.argv) > 3 else {},
+        }
     )
     options = {"exploration_calls": 10, "exploitation_calls": 30}
     if len(sys.argv) > 2:
