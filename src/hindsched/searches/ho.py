@@ -510,14 +510,7 @@ class _Run:
     def recover_together(self, nodes: list[StateNode]) -> None:
         """Recovery from several selected states in one round; plans integrated in
         selection order."""
-        jobs = [
-            (
-                "recovery",
-                node,
-                Request(node.state, warm_start=node.parent.schedule if node.parent else None),
-            )
-            for node in nodes
-        ]
+        jobs = [("recovery", node, _recovery_request(node)) for node in nodes]
         if self.tree.root.explored and not self._time_for(len(jobs)):
             self.stopped = True  # the calls would outlast the budget: the decision ends here
             for node in nodes:
@@ -543,8 +536,7 @@ class _Run:
         root = tree.root
         jobs: list[tuple[str, StateNode, Request]] = []
         if self.o.recovery or node is root:
-            warm = node.parent.schedule if node.parent is not None else None
-            jobs.append(("recovery", node, Request(node.state, warm_start=warm)))
+            jobs.append(("recovery", node, _recovery_request(node)))
         if node is not root and (mitigate or prevent):
             failing = node.failing(domain)
             best = tree.best_action()
@@ -876,6 +868,11 @@ class _Evaluation:
         if not self.done:
             return len(self.candidates) * len(self.samples)
         return self.left
+
+
+def _recovery_request(node: StateNode) -> Request:
+    """Recovery from a selected state (eq. 12), warm-started from its parent's plan."""
+    return Request(node.state, warm_start=node.parent.schedule if node.parent is not None else None)
 
 
 def _risky(root: State) -> frozenset[Attempt]:
