@@ -53,3 +53,44 @@ def test_identical_states_give_equal_hashable_problems(tiny):
     one = determinize(State.initial(tiny))
     two = determinize(State.initial(tiny))
     assert one == two and hash(one) == hash(two)
+
+
+def _walk_states(domain, problem, steps=40):
+    """States along one run of the most likely outcomes, with a failing outcome every
+    third epoch where there is one (grown problems, running tests, done tasks)."""
+    from hindsched.core.dynamics import transitions
+
+    state, out = State.initial(problem), []
+    for k in range(steps):
+        if state.is_goal:
+            break
+        free = list(state.idle_agents)
+        action = []
+        for task in state.ready:
+            agents = [a for a in state.problem.task(task).durations if a in free]
+            if agents:
+                action.append((task, agents[0]))
+                free.remove(agents[0])
+        state = apply_action(state, make_action(action)) if action else state
+        out.append(state)
+        options = transitions(state, domain)
+        failed = [t for t in options if any(not e.outcome.nominal for e in t.events)]
+        state = failed[0].state if failed and k % 3 == 0 else options[0].state
+        out.append(state)
+    return out
+
+
+def test_determinizing_without_failing_or_forbidden_attempts_takes_the_same_problem():
+    # the hot path reuses what every state of a problem shares; the general path builds
+    # everything per state (a forbidden attempt of no task changes nothing but the path)
+    from hindsched.domains.failure_testing import FailureTestingDomain
+
+    domain = FailureTestingDomain({"regime": "paper", "assemblies": 1, "tasks": 20, "seed": 4})
+    states = _walk_states(domain, domain.generate())
+    assert any(len(s.problem.tasks) > 20 for s in states) and any(s.running for s in states)
+    for state in states:
+        fast = determinize(state, domain)
+        slow = determinize(state, domain, forbidden=[("no such task", "R1")])
+        assert fast == slow and fast.name == slow.name and fast.forbidden == ()
+        again = determinize(state, domain)  # from the remembered layout
+        assert again == fast and hash(again) == hash(fast)

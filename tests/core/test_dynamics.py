@@ -97,3 +97,19 @@ def test_scenario_draws_are_reproducible_and_respect_agents(tiny):
     pinned = Scenario(0, {"b": 0.1})
     assert domain.realize(s, "b", "R2", pinned).label == FAILURE  # 0.1 < p(R2) = 0.2
     assert domain.realize(s, "b", "H1", pinned).label == SUCCESS  # the human never fails b
+
+
+def test_derived_states_hash_as_the_same_state_built_anew(tiny):
+    # a state derived by changing a few tasks updates its parent's hash; it must be the
+    # hash of the equal state made from scratch, or dictionaries keyed by states miss
+    domain = Domain()
+    s = apply_action(State.initial(tiny), make_action([("a", "R1"), ("b", "R2")]))
+    hash(s)
+    for tr in transitions(s, domain):
+        child = tr.state
+        anew = State(child.time, child.problem, tuple(child.tasks))
+        assert child == anew and hash(child) == hash(anew)
+        grown = [t for t in transitions(s, domain) if len(t.state.problem.tasks) > 5]
+        assert grown  # a failure adds a redo task: with_problem grew the state
+        g = grown[0].state
+        assert hash(g) == hash(State(g.time, g.problem, tuple(g.tasks)))

@@ -116,3 +116,31 @@ def test_replace_and_restrict():
 def test_malformed_nodes_are_problem_errors(bad):
     with pytest.raises(ProblemError):
         parse_htn(bad)
+
+
+@settings(max_examples=100, deadline=None)
+@given(htns(), st.data())
+def test_remembered_leaves_of_a_grown_network_are_those_of_a_fresh_copy(htn, data):
+    # inner nodes keep their leaves (replace_leaf and restrict skip the subtrees without
+    # the task): a grown network and its restriction must be what new objects give
+    task = data.draw(st.sampled_from(list(leaves(htn))))
+    grown = replace_leaf(htn, task, Seq((Leaf(task), Leaf(f"{task}/redo"))))
+    fresh = parse_htn(dump_htn(grown))
+    assert list(leaves(grown)) == list(leaves(fresh)) == _walk(fresh)
+    assert grown == fresh and hash(grown) == hash(fresh)
+    keep = data.draw(st.sets(st.sampled_from(list(leaves(grown)))))
+    assert restrict(grown, keep) == restrict(fresh, keep)
+    assert replace_leaf(grown, "absent", Leaf("x")) is grown  # nothing to replace: the same
+
+
+def _walk(node):
+    return [node.task] if isinstance(node, Leaf) else [t for c in node.children for t in _walk(c)]
+
+
+def test_pickled_networks_rebuild_their_leaves():
+    import pickle
+
+    htn = Seq((Leaf("a"), Par((Leaf("b"), Leaf("c")))))
+    copy = pickle.loads(pickle.dumps(htn))
+    assert list(leaves(copy)) == ["a", "b", "c"] and copy == htn
+    assert replace_leaf(copy, "c", Leaf("d")) == Seq((Leaf("a"), Par((Leaf("b"), Leaf("d")))))

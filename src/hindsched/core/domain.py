@@ -92,8 +92,9 @@ _CACHE_SIZE = 4096
 
 
 class _Cache(Generic[V]):
-    """Contingency problems a domain built, by key (a pure function of it): at most
-    ``size`` kept (all forgotten when full), none pickled with the domain."""
+    """What a domain built, by key (a pure function of it: contingency problems, the
+    layouts of determinizations): at most ``size`` kept (all forgotten when full), none
+    pickled with the domain."""
 
     def __init__(self, size: int = _CACHE_SIZE) -> None:
         self.size = size
@@ -107,6 +108,17 @@ class _Cache(Generic[V]):
             if len(self._built) >= self.size:
                 self._built.clear()
             self._built[key] = value
+        return value
+
+    def find(self, key: Hashable) -> V | None:
+        """The value kept for ``key``, if any."""
+        return self._built.get(key)
+
+    def put(self, key: Hashable, value: V) -> V:
+        """Keep ``value`` for ``key`` (replacing any) and return it."""
+        if key not in self._built and len(self._built) >= self.size:
+            self._built.clear()
+        self._built[key] = value
         return value
 
     def __getstate__(self) -> dict[str, object]:
@@ -130,10 +142,14 @@ class Domain:
     def cached_problem(self, key: Hashable, build: Callable[[], Problem]) -> Problem:
         """``build()``, made once per ``key`` that determines it (a contingency problem F
         builds often): kept while the domain lives, never pickled with it."""
-        cache: _Cache[Problem] | None = self.__dict__.get("_problems")
+        return self._memo("_problems").get(key, build)
+
+    def _memo(self, name: str, size: int = _CACHE_SIZE) -> _Cache[Any]:
+        """The domain's cache called ``name`` (made on first use, never pickled)."""
+        cache: _Cache[Any] | None = self.__dict__.get(name)
         if cache is None:
-            cache = self.__dict__["_problems"] = _Cache()
-        return cache.get(key, build)
+            cache = self.__dict__[name] = _Cache(size)
+        return cache
 
     # -- T(s_tau, a, s'_tau) ------------------------------------------------------------------
     def outcomes(self, state: State, task: str, agent: str) -> tuple[Outcome, ...]:
@@ -171,6 +187,18 @@ class Domain:
         this mode (asked for every mode of every task of every determinization; a domain
         that can say it without building the outcome overrides this)."""
         return self.planned_outcome(state, task, agent, failing).duration
+
+    def planned_is_static(self, task: Task) -> bool:
+        """Whether :meth:`planned_duration` of ``task``'s modes, with no failing attempt,
+        depends on the problem alone and not on the state: the determinizations of a
+        problem's states then ask once per problem. True here, unless a subclass changes
+        how outcomes are planned (then it says which tasks stay static)."""
+        cls = type(self)
+        return (
+            cls.outcomes is Domain.outcomes
+            and cls.planned_outcome is Domain.planned_outcome
+            and cls.planned_duration is Domain.planned_duration
+        )
 
     def culprits(
         self, state: State, task: str, agent: str, outcome: Outcome

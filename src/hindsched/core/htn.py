@@ -37,17 +37,26 @@ class Leaf:
 
 
 class _Inner:
-    """A node with children. Its hash is computed once, when it is made: problems (and so
-    states) hash their network, and a contingency's network shares every subtree but one
-    path with its parent's, whose hashes it reuses. The hash is never pickled (string
-    hashes differ between processes)."""
+    """A node with children. Its hash and its leaves are computed once, when it is made:
+    problems (and so states) hash their network and check its leaves, and a contingency's
+    network shares every subtree but one path with its parent's, whose hashes and leaves
+    it reuses; the set of leaves lets :func:`replace_leaf` and :func:`restrict` skip the
+    subtrees that do not hold a task. Neither is pickled (string hashes differ between
+    processes)."""
 
     __slots__ = ()
     children: tuple[Node, ...]
     _hash: int
+    _leaves: tuple[str, ...]
+    _leafset: frozenset[str]
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_hash", hash((type(self).__name__, self.children)))
+        below = tuple(
+            t for c in self.children for t in ((c.task,) if isinstance(c, Leaf) else c._leaves)
+        )
+        object.__setattr__(self, "_leaves", below)
+        object.__setattr__(self, "_leafset", frozenset(below))
 
     def __hash__(self) -> int:
         return self._hash
@@ -62,6 +71,8 @@ class Seq(_Inner):
 
     children: tuple[Node, ...]
     _hash: int = field(init=False, repr=False, compare=False)
+    _leaves: tuple[str, ...] = field(init=False, repr=False, compare=False)
+    _leafset: frozenset[str] = field(init=False, repr=False, compare=False)
     __hash__ = _Inner.__hash__  # in the class body, or the dataclass writes its own
 
 
@@ -71,6 +82,8 @@ class Par(_Inner):
 
     children: tuple[Node, ...]
     _hash: int = field(init=False, repr=False, compare=False)
+    _leaves: tuple[str, ...] = field(init=False, repr=False, compare=False)
+    _leafset: frozenset[str] = field(init=False, repr=False, compare=False)
     __hash__ = _Inner.__hash__  # in the class body, or the dataclass writes its own
 
 
@@ -78,12 +91,10 @@ Node = Leaf | Seq | Par
 
 
 def leaves(node: Node) -> Iterator[str]:
-    """Yield the task ids of ``node`` from left to right."""
+    """The task ids of ``node`` from left to right."""
     if isinstance(node, Leaf):
-        yield node.task
-        return
-    for child in node.children:
-        yield from leaves(child)
+        return iter((node.task,))
+    return iter(node._leaves)
 
 
 def precedence_pairs(node: Node) -> set[tuple[str, str]]:
@@ -159,6 +170,8 @@ def replace_leaf(node: Node, task: str, new: Node) -> Node:
     that leaf is kept as it is (the same object)."""
     if isinstance(node, Leaf):
         return new if node.task == task else node
+    if task not in node._leafset:
+        return node
     children = tuple(replace_leaf(c, task, new) for c in node.children)
     if all(c is old for c, old in zip(children, node.children, strict=True)):
         return node
@@ -172,6 +185,8 @@ def restrict(node: Node, keep: Iterable[str]) -> Node | None:
     def walk(n: Node) -> Node | None:
         if isinstance(n, Leaf):
             return n if n.task in wanted else None
+        if wanted.isdisjoint(n._leafset):
+            return None
         kids = tuple(k for k in (walk(c) for c in n.children) if k is not None)
         if not kids:
             return None

@@ -66,6 +66,21 @@ class Task:
                     f"task {self.id}: failure probability for {agent} must be in [0, 1], got {p!r}"
                 )
 
+    def __hash__(self) -> int:
+        # made once (problems hash their tasks, and a contingency's problem shares them)
+        known: int | None = self.__dict__.get("_hash")
+        if known is None:
+            known = hash((self.id, self.durations, self.failure, self.kind, self.attrs))
+            object.__setattr__(self, "_hash", known)
+        return known
+
+    def __getstate__(self) -> dict[str, Any]:
+        # the hash holds string hashes, which differ between processes: never pickle it
+        return {k: v for k, v in self.__dict__.items() if k != "_hash"}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+
     @property
     def agents(self) -> tuple[str, ...]:
         """The agents able to do this task."""
@@ -113,32 +128,34 @@ class Problem:
         return cls(name, tuple(agents), items, node, tuple(releases))
 
     def _validate(self) -> None:
+        # set sizes first (contingencies build problems often); the loops find the culprit
         agent_ids = [a.id for a in self.agents]
         if not agent_ids:
             raise ProblemError(f"problem {self.name}: no agents")
-        dup = _first_duplicate(agent_ids)
-        if dup is not None:
-            raise ProblemError(f"problem {self.name}: agent {dup} is listed twice")
         known = set(agent_ids)
+        if len(known) != len(agent_ids):
+            raise ProblemError(
+                f"problem {self.name}: agent {_first_duplicate(agent_ids)} is listed twice"
+            )
         task_ids = [t.id for t in self.tasks]
-        dup = _first_duplicate(task_ids)
-        if dup is not None:
-            raise ProblemError(f"problem {self.name}: task {dup} is listed twice")
-        for t in self.tasks:
-            for agent in t.durations:
-                if agent not in known:
-                    raise ProblemError(f"task {t.id}: unknown agent {agent}")
-        in_htn = list(leaves(self.htn))
-        dup = _first_duplicate(in_htn)
-        if dup is not None:
-            raise ProblemError(f"htn: task {dup} appears twice")
         tasks = set(task_ids)
-        for leaf in in_htn:
-            if leaf not in tasks:
-                raise ProblemError(f"htn: unknown task {leaf}")
+        if len(tasks) != len(task_ids):
+            raise ProblemError(
+                f"problem {self.name}: task {_first_duplicate(task_ids)} is listed twice"
+            )
+        for t in self.tasks:
+            if not known.issuperset(t.durations.keys()):
+                agent = next(a for a in t.durations if a not in known)
+                raise ProblemError(f"task {t.id}: unknown agent {agent}")
+        in_htn = tuple(leaves(self.htn))
         placed = set(in_htn)
-        missing = [t for t in task_ids if t not in placed]
-        if missing:
+        if len(placed) != len(in_htn):
+            raise ProblemError(f"htn: task {_first_duplicate(in_htn)} appears twice")
+        if placed != tasks:
+            for leaf in in_htn:
+                if leaf not in tasks:
+                    raise ProblemError(f"htn: unknown task {leaf}")
+            missing = [t for t in task_ids if t not in placed]
             raise ProblemError(f"htn: task {missing[0]} is not in the htn")
         for release in self.releases:
             if len(release) not in (2, 3):

@@ -21,6 +21,7 @@ from hindsched.core.state import Phase, State
 __all__ = ["SchedulingProblem", "determinize"]
 
 _DEFAULT_DOMAIN = Domain()
+_TASKS_KEPT = 65536  # tasks whose static modes a domain remembers
 
 
 @dataclass(frozen=True)
@@ -143,6 +144,48 @@ def _running_outcome(
     return max(options, key=lambda o: (o.probability, o.nominal))
 
 
+@dataclass(frozen=True, slots=True)
+class _Layout:
+    """What every determinization of one problem's states shares (by task index): ids,
+    precedence and releases, and the modes the domain plans the same in every state
+    (None for a task whose planned durations depend on the state)."""
+
+    ids: tuple[str, ...]
+    modes: tuple[tuple[tuple[int, int], ...] | None, ...]
+    edges: tuple[tuple[int, int], ...]
+    releases: tuple[tuple[int, int, tuple[int, ...]], ...]
+
+
+def _layout(state: State, domain: Domain) -> _Layout:
+    problem = state.problem
+    index = problem.task_index
+    agent_index = problem.agent_index
+    planned = domain.planned_duration
+    none: frozenset[Attempt] = frozenset()
+    # a contingency's problem keeps its parent's agents and tasks (the same objects):
+    # their static modes are remembered per task, so a new problem plans only new tasks
+    known = domain._memo("_static_modes", _TASKS_KEPT)
+    agents = problem.agents
+    modes: list[tuple[tuple[int, int], ...] | None] = []
+    for t in problem.tasks:
+        entry = known.find(t)
+        if entry is None or entry[0] is not agents:
+            static = None
+            if domain.planned_is_static(t):
+                static = tuple((agent_index[a], planned(state, t.id, a, none)) for a in t.durations)
+            entry = known.put(t, (agents, static))
+        modes.append(entry[1])
+    return _Layout(
+        ids=tuple(t.id for t in problem.tasks),
+        modes=tuple(modes),
+        edges=tuple((index[a], index[b]) for a, b in problem.edges),
+        releases=tuple(
+            (agent_index[r[0]], index[r[1]], tuple(index[a] for a in r[2:]))
+            for r in problem.releases
+        ),
+    )
+
+
 def determinize(
     state: State,
     domain: Domain | None = None,
@@ -155,6 +198,8 @@ def determinize(
     domain = domain or _DEFAULT_DOMAIN
     failing = frozenset(failing)
     forbidden = frozenset(forbidden)
+    if not failing and not forbidden:
+        return _determinize_plain(state, domain)
     if failing:
         state = state.with_problem(domain.anticipate(state, failing))
     problem = state.problem
@@ -206,4 +251,61 @@ def determinize(
         blocks=tuple(blocks),
         name=problem.name,
         forbidden=tuple(sorted(forbidden)),
+    )
+
+
+def _determinize_plain(state: State, domain: Domain) -> SchedulingProblem:
+    """:func:`determinize` with no failing or forbidden attempt (the estimator's hot path):
+    the same problem, from the problem's :class:`_Layout`, made once."""
+    problem = state.problem
+    layout = domain._memo("_layouts").get(problem, lambda: _layout(state, domain))
+    done = Phase.DONE
+    keep = [i for i, ts in enumerate(state.tasks) if ts.phase is not done]
+    position = [-1] * len(layout.ids)
+    for new, old in enumerate(keep):
+        position[old] = new
+    agent_index = problem.agent_index
+    planned = domain.planned_duration
+    none: frozenset[Attempt] = frozenset()
+    modes: list[tuple[tuple[int, int], ...]] = []
+    running: list[int] = []
+    for new, old in enumerate(keep):
+        ts = state.tasks[old]
+        if ts.phase is Phase.RUNNING:
+            assert ts.agent is not None and ts.start is not None
+            task_id = layout.ids[old]
+            best = _running_outcome(state, domain, task_id, ts.agent, ts.start, none)
+            modes.append(((agent_index[ts.agent], ts.start + best.duration - state.time),))
+            running.append(new)
+            continue
+        static = layout.modes[old]
+        if static is None:
+            task = problem.tasks[old]
+            static = tuple(
+                (agent_index[a], planned(state, task.id, a, none)) for a in task.durations
+            )
+        modes.append(static)
+    precedence = tuple(
+        (position[a], position[b]) for a, b in layout.edges if position[a] >= 0 and position[b] >= 0
+    )
+    releases: list[tuple[int, int]] = []
+    blocks: list[tuple[int, int, int]] = []
+    for agent, until, after in layout.releases:
+        if position[until] < 0:
+            continue  # the release task is done: the agent is free
+        pending_after = [a for a in after if position[a] >= 0]
+        if pending_after:
+            blocks.append((agent, position[pending_after[0]], position[until]))
+        else:
+            releases.append((agent, position[until]))
+    return SchedulingProblem(
+        agents=tuple(a.id for a in problem.agents),
+        tasks=tuple(layout.ids[i] for i in keep),
+        modes=tuple(modes),
+        precedence=precedence,
+        running=tuple(running),
+        releases=tuple(releases),
+        blocks=tuple(blocks),
+        name=problem.name,
+        forbidden=(),
     )

@@ -50,6 +50,7 @@ class TaskState:
 
 
 _PENDING = TaskState()
+_MASK = (1 << 64) - 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -132,14 +133,26 @@ class State:
         """A copy with some task states replaced (and optionally a new time)."""
         tasks = list(self.tasks)
         index = self.problem.task_index
+        total = self._tasks_hash
         for task_id, ts in updates.items():
-            tasks[index[task_id]] = ts
-        return State(self.time if time is None else time, self.problem, tuple(tasks))
+            i = index[task_id]
+            total += hash((i, ts)) - hash((i, tasks[i]))
+            tasks[i] = ts
+        state = State(self.time if time is None else time, self.problem, tuple(tasks))
+        state.__dict__["_tasks_hash"] = total & _MASK  # what the cached property would give
+        return state
 
     def with_problem(self, problem: Problem) -> State:
         """The same task states on a grown problem (new tasks pending)."""
         if problem is self.problem:
             return self
+        before = self.problem.tasks
+        if problem.tasks[: len(before)] == before:  # grown at the end, as contingencies do
+            n = len(before)
+            state = State(self.time, problem, self.tasks + (_PENDING,) * (len(problem.tasks) - n))
+            total = self._tasks_hash + sum(hash((i, _PENDING)) for i in range(n, len(state.tasks)))
+            state.__dict__["_tasks_hash"] = total & _MASK
+            return state
         old = {t.id: ts for t, ts in zip(self.problem.tasks, self.tasks, strict=True)}
         return State(self.time, problem, tuple(old.get(t.id, _PENDING) for t in problem.tasks))
 
@@ -151,8 +164,15 @@ class State:
 
     # -- identity -----------------------------------------------------------------------------
     @cached_property
+    def _tasks_hash(self) -> int:
+        """The task states' part of the hash: a sum over tasks, so that a state derived by
+        changing a few tasks (:meth:`with_updates`) updates its parent's in their number
+        of steps instead of hashing every task again."""
+        return sum(hash(pair) for pair in enumerate(self.tasks)) & _MASK
+
+    @cached_property
     def _hash(self) -> int:
-        return hash((self.time, self.problem, self.tasks))
+        return hash((self.time, self.problem, self._tasks_hash))
 
     def __hash__(self) -> int:
         return self._hash

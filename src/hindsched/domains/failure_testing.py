@@ -250,6 +250,11 @@ class FailureTestingDomain(Domain):
             return t.durations[agent]
         return self.planned_outcome(state, task, agent, failing).duration
 
+    def planned_is_static(self, task: Task) -> bool:
+        """An assembly task's planned duration is its nominal one; a test's depends on who
+        did the tasks it covers."""
+        return task.kind != TEST
+
     def culprits(
         self, state: State, task: str, agent: str, outcome: Outcome
     ) -> tuple[Attempt, ...]:
