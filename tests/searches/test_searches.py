@@ -188,24 +188,24 @@ def _held(tree) -> int:
 
 
 @pytest.mark.parametrize("seed", [1, 2])
-def test_ho_with_leaves_solved_together_gives_the_same_decision_on_any_workers(seed, monkeypatch):
+def test_ho_with_a_window_of_leaves_gives_the_same_decision_on_any_workers(seed, monkeypatch):
     domain = registry()["domain"]["failure_testing"].cls(
         {"regime": "paper", "assemblies": 1, "tasks": 10, "seed": seed}
     )
     problem = domain.generate()
-    rounds: list[int] = []
-    together = ho_module._Run.recover_together
+    under_way: list[int] = []  # leaves already held when another is selected
+    hold = ho_module.PolicyTree.hold
 
-    def counted(self, nodes):
-        rounds.append(len(nodes))
-        return together(self, nodes)
+    def counted(self, node):
+        under_way.append(_held(self))
+        return hold(self, node)
 
-    monkeypatch.setattr(ho_module._Run, "recover_together", counted)
+    monkeypatch.setattr(ho_module.PolicyTree, "hold", counted)
     deterministic = CpSatSolver({"workers": 1, "max_deterministic_time": 0.2, "time_limit_s": 30})
     options = {"exploration_calls": 2, "exploitation_calls": 8, "exploit_leaves": 2}
     one = HindsightOptimization(options)
     serial = one.decide(State.initial(problem), domain, deterministic)
-    assert rounds and set(rounds) == {2}  # leaves were solved two at a time
+    assert under_way and max(under_way) == 1  # a second leaf while the first was solved
     pooled = HindsightOptimization({**options, "workers": 2})
     try:
         parallel = pooled.decide(State.initial(problem), domain, deterministic)

@@ -51,7 +51,7 @@ from __future__ import annotations
 import math
 import time
 from collections import deque
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import Any, Literal
 
 from pydantic import Field
@@ -116,9 +116,10 @@ class HOOptions(PluginOptions):
     exploit_leaves: int = Field(
         default=1,
         ge=1,
-        description="exploitation: leaves selected together, their recovery calls solved in "
-        "one round (side by side when workers > 1) and integrated in selection order; the "
-        "decision depends on it, never on workers (1: the paper's one leaf per iteration)",
+        description="exploitation: recovery calls under way at once (a window): a leaf is "
+        "selected, the others under way held out, whenever fewer are, and plans are "
+        "integrated oldest first while the workers solve the rest; the decision depends on "
+        "it, never on workers (1: the paper's one leaf per iteration)",
     )
     max_time_s: float | None = Field(
         default=None, gt=0, description="stop a decision's search after this wall time"
@@ -482,42 +483,50 @@ class _Run:
         try:
             if not self.o.recovery:
                 return
+            window = self.o.exploit_leaves
+            if self.deadline is not None:  # calls queued behind others would outlast it
+                window = min(window, self.o.workers)
+            if window > 1:
+                self._exploit_window(window)
+                return
             while self.spent("recovery") < self.o.exploitation_calls and not self.out_of_time():
-                left = self.o.exploitation_calls - self.spent("recovery")
-                nodes = self._select(min(self.o.exploit_leaves, left))
-                if not nodes:
+                node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
+                if node is None:
                     return
-                if len(nodes) == 1:
-                    self.tree.release(nodes[0])
-                    self.recover(nodes[0])
-                else:
-                    self.recover_together(nodes)
+                self.recover(node)
         finally:
             self.ended = time.perf_counter()
 
-    def _select(self, count: int) -> list[StateNode]:
-        """Up to ``count`` leaves, each selected with the ones before held out."""
-        nodes: list[StateNode] = []
-        while len(nodes) < count:
-            node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
-            if node is None:
-                break
-            nodes.append(node)
-            if count > 1:
+    def _exploit_window(self, window: int) -> None:
+        """Exploitation with up to ``window`` recovery calls under way: a leaf is selected
+        (the ones under way held out of selection) whenever fewer are, and the oldest
+        call's plan is integrated first, while the workers solve the others. Every
+        selection sees the plans of all but the last ``window - 1`` calls, the same
+        whatever the workers: they change when a plan comes, never which."""
+        under_way: deque[tuple[StateNode, Iterator[Plan | None]]] = deque()
+        budget = self.o.exploitation_calls
+        while True:
+            while (
+                len(under_way) < window
+                and self.spent("recovery") + len(under_way) < budget
+                and not self.out_of_time()
+            ):
+                node = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
+                if node is None:
+                    break
+                if self.tree.root.explored and not self._time_for(1):
+                    self.stopped = True  # the call would outlast the budget
+                    break
                 self.tree.hold(node)
-        return nodes
-
-    def recover_together(self, nodes: list[StateNode]) -> None:
-        """Recovery from several selected states in one round; plans integrated in
-        selection order."""
-        jobs = [("recovery", node, _recovery_request(node)) for node in nodes]
-        if self.tree.root.explored and not self._time_for(len(jobs)):
-            self.stopped = True  # the calls would outlast the budget: the decision ends here
-            for node in nodes:
-                self.tree.release(node)
-            return
-        self.counts["iterations"] += len(jobs)
-        self._solve_jobs(jobs)
+                self.counts["iterations"] += 1
+                under_way.append((node, self._plan_iter([_recovery_request(node)])))
+                self._limit = None  # calls overlap: no iteration's overhead is measured
+            if not under_way:
+                return
+            node, plans = under_way.popleft()
+            plan = next(plans)
+            self.counts["recovery"] += 1
+            self._integrate("recovery", node, plan)  # out of the hold, as is a dead end
 
     def phases(self) -> dict[str, float]:
         """Seconds before the first iteration (the tree reused or made) and after the last
@@ -563,10 +572,14 @@ class _Run:
         """Solve one round of calls and integrate their plans in order."""
         first = not self.tree.root.explored
         began, solving = time.perf_counter(), self.planner.solve_time_s
-        plans = self._plan_many([r for _, _, r in jobs])
+        fallbacks = self.planner.fallbacks
+        # each plan is integrated as it comes, while the workers solve the later ones
+        plans = self._plan_iter([r for _, _, r in jobs])
         for (kind, start, _), plan in zip(jobs, plans, strict=True):
             self.counts[kind] += 1
             self._integrate(kind, start, plan)
+        if self.planner.fallbacks > fallbacks:
+            self.counts["fallback"] = 1
         self._measure(first, time.perf_counter() - began, self.planner.solve_time_s - solving, jobs)
 
     def _measure(self, first: bool, elapsed: float, solving: float, jobs: list[Any]) -> None:
@@ -588,26 +601,24 @@ class _Run:
             self.overhead_s = max(self.overhead_s, over)
         self._limit = None
 
-    def _plan_many(self, requests: list[Request]) -> list[Plan | None]:
-        """Plans for ``requests``; under a wall-clock budget (anytime, issue 13) no call
-        outlasts the budget by more than its measured overhead, so a decision ends within
-        it. The root's first solve, the action there is to return, is limited to the time
-        left (less a reserve); when the solver has no schedule by then, a dispatching
-        rule's plan is taken. The calls of an iteration share the time left (they run one
-        after another on one worker), less the overhead calls were seen to have."""
+    def _plan_iter(self, requests: list[Request]) -> Iterator[Plan | None]:
+        """Plans for ``requests``, one by one as they are solved; under a wall-clock budget
+        (anytime, issue 13) no call outlasts the budget by more than its measured
+        overhead, so a decision ends within it. The root's first solve, the action there
+        is to return, is limited to the time left (less a reserve); when the solver has no
+        schedule by then, a dispatching rule's plan is taken. The calls of an iteration
+        share the time left (they run one after another on one worker), less the overhead
+        calls were seen to have."""
         if self.deadline is None:
-            return self.planner.plan_many(requests)
+            return self.planner.plan_iter(requests)
         first = not self.tree.root.explored
         if first:
             left = self.deadline - time.perf_counter()
             reserve, least = max(left * _FIRST_RESERVE, self.root_overhead_s), 0.01
         else:
             reserve, least = self._rounds(len(requests)) * self._overhead(), _MIN_CALL_S
-        fallbacks = self.planner.fallbacks
-        plans = self.planner.plan_many(requests, self.deadline, reserve, least, fallback=first)
+        plans = self.planner.plan_iter(requests, self.deadline, reserve, least, fallback=first)
         self._limit = self.planner.last_limit_s
-        if self.planner.fallbacks > fallbacks:
-            self.counts["fallback"] = 1
         return plans
 
     def _integrate(self, kind: str, start: StateNode, plan: Plan | None) -> None:

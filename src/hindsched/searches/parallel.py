@@ -3,14 +3,16 @@
 Each job solves one determinized problem with the search's solver; jobs are
 mapped in submission order, so the caller integrates them in the same order as
 a serial run would. With a deterministic solver (cpsat with ``workers: 1`` and a
-work limit) the schedules are identical too.
+work limit) the schedules are identical too. :meth:`SolvePool.solve_iter` hands
+each schedule over as soon as it and those before it are there, so the caller
+integrates the first plans while the workers still solve the others.
 """
 
 from __future__ import annotations
 
 import multiprocessing
-from collections.abc import Sequence
-from concurrent.futures import Executor, ProcessPoolExecutor
+from collections.abc import Iterator, Sequence
+from concurrent.futures import Executor, Future, ProcessPoolExecutor
 
 from hindsched.core.schedule import Schedule
 from hindsched.core.scheduling import SchedulingProblem
@@ -26,6 +28,15 @@ def _solve(solver: Solver, job: Job) -> Schedule:
     return solver.solve(problem, hint, limit)
 
 
+def _results(futures: list[Future[Schedule]]) -> Iterator[Schedule]:
+    try:
+        for future in futures:
+            yield future.result()
+    finally:  # abandoned half-way (an error, or the caller stopped): drop what is queued
+        for future in futures:
+            future.cancel()
+
+
 class SolvePool:
     """Solves batches of problems serially (``workers == 1``) or in a process pool."""
 
@@ -35,13 +46,20 @@ class SolvePool:
 
     def solve(self, solver: Solver, jobs: Sequence[Job]) -> list[Schedule]:
         """The schedules of ``jobs``, in order."""
+        return list(self.solve_iter(solver, jobs))
+
+    def solve_iter(self, solver: Solver, jobs: Sequence[Job]) -> Iterator[Schedule]:
+        """The schedules of ``jobs``, in order, each as soon as it is there: in a pool all
+        jobs are submitted at once (before this returns); serially each is solved when
+        it is asked for."""
         if self.workers <= 1 or len(jobs) <= 1:
-            return [_solve(solver, job) for job in jobs]
+            return (_solve(solver, job) for job in jobs)
         if self._executor is None:
             # fork would copy OR-Tools' threads' state; a fresh interpreter is safe
             context = multiprocessing.get_context("spawn")
             self._executor = ProcessPoolExecutor(self.workers, mp_context=context)
-        return list(self._executor.map(_solve, [solver] * len(jobs), jobs))
+        futures = [self._executor.submit(_solve, solver, job) for job in jobs]
+        return _results(futures)
 
     def close(self) -> None:
         """Stop the worker processes."""

@@ -13,7 +13,7 @@ rule's plan can stand in for a first call that found nothing in its time.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import cast
 
@@ -134,16 +134,35 @@ class Planner:
         ends by then but for its overheads; with ``fallback``, a first request the solver
         has no plan for in that time gets the dispatching rule's plan (counted in
         ``fallbacks``)."""
+        return list(self.plan_iter(requests, deadline, reserve_s, min_limit_s, fallback))
+
+    def plan_iter(
+        self,
+        requests: Sequence[Request],
+        deadline: float | None = None,
+        reserve_s: float = 0.0,
+        min_limit_s: float = 0.01,
+        fallback: bool = False,
+    ) -> Iterator[Plan | None]:
+        """:meth:`plan_many`'s plans one by one, each as soon as it is solved: the calls
+        are made (and ``last_limit_s`` set) before this returns, so a caller integrating
+        the first plans does it while the pool's workers solve the others. The same plans
+        in the same order as :meth:`plan_many`; the caller takes them all."""
         if deadline is None or not requests:
-            return self._plan_many(requests, self.time_limit_s)
+            return self._plan_iter(requests, self.time_limit_s)
         self.last_limit_s = time_share(
             deadline, len(requests), self.pool.workers, self.time_limit_s, reserve_s, min_limit_s
         )
-        plans = self._plan_many(requests, self.last_limit_s)
-        if fallback and plans[0] is None:
-            plans[0] = self.dispatch_plan(requests[0])
-            self.fallbacks += plans[0] is not None
-        return plans
+        plans = self._plan_iter(requests, self.last_limit_s)
+        return self._with_fallback(plans, requests[0]) if fallback else plans
+
+    def _with_fallback(self, plans: Iterator[Plan | None], first: Request) -> Iterator[Plan | None]:
+        plan = next(plans)
+        if plan is None:
+            plan = self.dispatch_plan(first)
+            self.fallbacks += plan is not None
+        yield plan
+        yield from plans
 
     def dispatch_plan(self, request: Request) -> Plan | None:
         """The dispatching rule's plan for ``request`` (what stands in when the solver has
@@ -187,7 +206,7 @@ class Planner:
             self._cut.pop(problem, None)
         return schedule
 
-    def _plan_many(self, requests: Sequence[Request], limit: float | None) -> list[Plan | None]:
+    def _plan_iter(self, requests: Sequence[Request], limit: float | None) -> Iterator[Plan | None]:
         problems = [determinize(r.state, self.domain, r.failing, r.forbidden) for r in requests]
         jobs: dict[SchedulingProblem, tuple[Schedule | None, Schedule | None]] = {}
         for r, problem in zip(requests, problems, strict=True):
@@ -200,22 +219,32 @@ class Planner:
                 continue
             hint = r.warm_start.shifted(-r.state.time) if r.warm_start is not None else None
             jobs[problem] = (earlier, _start(earlier, hint))
-        if jobs:
-            batch = [(p, hint, limit) for p, (_, hint) in jobs.items()]
-            for (problem, _, _), schedule in zip(
-                batch, self.pool.solve(self.solver, batch), strict=True
-            ):
-                self.solve_time_s += schedule.wall_time_s
-                self._store(problem, schedule, jobs[problem][0], limit)
-        plans: list[Plan | None] = []
+        batch = [(p, hint, limit) for p, (_, hint) in jobs.items()]
+        solved = self.pool.solve_iter(self.solver, batch) if batch else iter(())
+        return self._collect(requests, problems, jobs, solved, limit)
+
+    def _collect(
+        self,
+        requests: Sequence[Request],
+        problems: list[SchedulingProblem],
+        jobs: dict[SchedulingProblem, tuple[Schedule | None, Schedule | None]],
+        solved: Iterator[Schedule],
+        limit: float | None,
+    ) -> Iterator[Plan | None]:
+        """The plans in request order; a job's schedule is taken from ``solved`` (in job
+        order, which is the order of first requests) when its first request comes."""
         for r, problem in zip(requests, problems, strict=True):
+            job = jobs.pop(problem, None)
+            if job is not None:
+                schedule = next(solved)
+                self.solve_time_s += schedule.wall_time_s
+                self._store(problem, schedule, job[0], limit)
             schedule = self._cache[problem]
             if not schedule.has_solution:
-                plans.append(None)
+                yield None
                 continue
             trajectory = extract_trajectory(r.state, schedule, self.domain, r.failing)
-            plans.append(Plan(problem, schedule.shifted(r.state.time), trajectory))
-        return plans
+            yield Plan(problem, schedule.shifted(r.state.time), trajectory)
 
     def makespan(self, state: State) -> float | None:
         """The optimistic makespan from ``state`` (absolute time), without a trajectory: a
