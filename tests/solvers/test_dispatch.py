@@ -91,3 +91,30 @@ def test_makespan_of_zero_length_tasks_is_the_left_shifted_schedules():
         solver = DispatchSolver({"rule": rule})
         assert solver.makespan(p) == _solved_makespan(solver, p) is not None
     assert DispatchSolver().makespan(SchedulingProblem((), (), ())) == 0
+
+
+def test_quick_earliest_finish_makespan_is_the_placements_on_a_growing_cell():
+    # the estimator's path (no placement list) against the placements themselves, on the
+    # determinizations of a failure-testing run: ties, running tasks, grown problems
+    from hindsched.core.dynamics import apply_action, make_action, transitions
+    from hindsched.domains.failure_testing import FailureTestingDomain
+    from hindsched.solvers.dispatch import _eft_makespan, _place
+
+    domain = FailureTestingDomain({"regime": "paper", "assemblies": 2, "tasks": 40, "seed": 5})
+    state, checked = State.initial(domain.generate()), 0
+    while not state.is_goal and checked < 60:
+        free, action = list(state.idle_agents), []
+        for task in state.ready:
+            agents = [a for a in state.problem.task(task).durations if a in free]
+            if agents:
+                action.append((task, agents[-1]))
+                free.remove(agents[-1])
+        state = apply_action(state, make_action(action)) if action else state
+        for tr in transitions(state, domain):
+            problem = determinize(tr.state, domain)
+            placed = _place(problem, "eft")
+            expected = None if placed is None else max((e for *_, e in placed), default=0)
+            assert _eft_makespan(problem) == expected
+            checked += 1
+        state = transitions(state, domain)[-1].state  # the least likely: failures too
+    assert checked >= 60

@@ -77,10 +77,18 @@ class SchedulingProblem:
             succ[i].append(j)
         return tuple(tuple(s) for s in succ)
 
+    @property
+    def indegrees(self) -> list[int]:
+        """Per task, how many precedence pairs end at it (a new list each time)."""
+        indeg = [0] * len(self.tasks)
+        for _, j in self.precedence:
+            indeg[j] += 1
+        return indeg
+
     @cached_property
     def topological_order(self) -> tuple[int, ...] | None:
         """Tasks in an order respecting precedence, or None if precedence has a cycle."""
-        indeg = [len(p) for p in self.predecessors]
+        indeg = self.indegrees
         stack = [i for i, d in enumerate(indeg) if d == 0]
         order: list[int] = []
         while stack:

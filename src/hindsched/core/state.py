@@ -103,9 +103,9 @@ class State:
         preds = self.problem.predecessors
         return tuple(t for t in self.pending if all(self.is_done(p) for p in preds[t]))
 
-    @property
+    @cached_property
     def is_goal(self) -> bool:
-        """Every task done."""
+        """Every task done (asked at every backup through a state's tree node)."""
         return all(ts.phase is Phase.DONE for ts in self.tasks)
 
     # -- agent views --------------------------------------------------------------------------

@@ -17,7 +17,7 @@ rollouts and large problems.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import Field
 
@@ -59,12 +59,19 @@ class DispatchSolver(Solver):
         rule = self.options.rule
         best: int | None = None
         for r in RULES if rule == "best" else (rule,):
-            placed = _place(problem, r)
-            if placed is None:
-                continue
-            if any(start == end for _, _, start, end in placed):
-                return super().makespan(problem, time_limit_s)
-            makespan = max(end for _, _, _, end in placed)
+            if r == "eft":
+                makespan = _eft_makespan(problem)
+                if makespan is _INSTANT:
+                    return super().makespan(problem, time_limit_s)
+                if makespan is None:
+                    continue
+            else:
+                placed = _place(problem, r)
+                if placed is None:
+                    continue
+                if any(start == end for _, _, start, end in placed):
+                    return super().makespan(problem, time_limit_s)
+                makespan = max(end for _, _, _, end in placed)
             if best is None or makespan < best:
                 best = makespan
         return best
@@ -88,7 +95,7 @@ def dispatch_schedule(problem: SchedulingProblem, rule: str = "best") -> Schedul
 def _tails(problem: SchedulingProblem) -> list[int]:
     """Longest fastest-mode work from each task to the end (for most-work-remaining)."""
     order = problem.topological_order or tuple(range(len(problem.tasks)))
-    fastest = [min((d for _, d in m), default=0) for m in problem.modes]
+    fastest = [m[0][1] if len(m) == 1 else min((d for _, d in m), default=0) for m in problem.modes]
     tail = [0] * len(problem.tasks)
     for i in reversed(order):
         tail[i] = fastest[i] + max((tail[j] for j in problem.successors[i]), default=0)
@@ -106,6 +113,88 @@ def _dispatch(problem: SchedulingProblem, rule: str) -> Schedule:
         # a block's first task on another agent ended before a running task: no repair
         return Schedule(Status.UNKNOWN, solver="dispatch")
     return result
+
+
+_INSTANT: Any = object()  # a zero-length task was placed: its left shift may differ
+
+
+def _eft_makespan(problem: SchedulingProblem) -> int | None:
+    """The makespan of :func:`_place`'s ``eft`` placements for a problem without blocks
+    (the estimator's hot path, thousands of times per decision): the same choices,
+    without building the placement list or a key tuple per candidate. None when it gets
+    stuck; ``_INSTANT`` when it placed a zero-length task."""
+    n = len(problem.tasks)
+    modes = problem.modes
+    succs = problem.successors
+    tail = _tails(problem)
+    agent_free = [0] * len(problem.agents)
+    blockers = [0] * len(problem.agents)
+    release_end = [0] * len(problem.agents)
+    releases_of: dict[int, list[int]] = {}
+    for k, i in problem.releases:
+        blockers[k] += 1
+        releases_of.setdefault(i, []).append(k)
+    ready = [0] * n
+    missing = problem.indegrees
+    placed = makespan = 0
+    instant = False
+    order: list[tuple[int, int, int, int]] = []
+    for i in problem.running:
+        k, d = modes[i][0]
+        if any(r != i for kk, r in problem.releases if kk == k):
+            return None  # busy while it is down
+        order.append((i, k, 0, d))
+    running = set(problem.running)
+    eligible = {i for i in range(n) if missing[i] == 0 and i not in running}
+    while True:
+        for i, k, start, d in order:  # place: as _place's place()
+            finish = start + d
+            instant = instant or d == 0
+            placed += 1
+            if finish > makespan:
+                makespan = finish
+            if finish > agent_free[k]:
+                agent_free[k] = finish
+            for j in succs[i]:
+                missing[j] -= 1
+                if finish > ready[j]:
+                    ready[j] = finish
+            for b in releases_of.get(i, ()):
+                blockers[b] -= 1
+                if finish > release_end[b]:
+                    release_end[b] = finish
+            eligible.discard(i)
+            eligible.update(j for j in succs[i] if missing[j] == 0)
+        if not eligible:
+            break
+        # the (task, agent) finishing earliest; ties: the most work after it, then the
+        # lower task, then agent (_place's key (finish, -tail, task, agent))
+        best_f = -1
+        best_t = best_i = best_k = best_s = best_d = 0
+        for i in eligible:
+            r = ready[i]
+            t = -tail[i]
+            for k, d in modes[i]:
+                if blockers[k]:
+                    continue
+                start = agent_free[k]
+                if start < r:
+                    start = r
+                if start < release_end[k]:
+                    start = release_end[k]
+                f = start + d
+                if (
+                    best_f < 0
+                    or f < best_f
+                    or (f == best_f and (t, i, k) < (best_t, best_i, best_k))
+                ):
+                    best_f, best_t, best_i, best_k, best_s, best_d = f, t, i, k, start, d
+        if best_f < 0:
+            return None
+        order = [(best_i, best_k, best_s, best_d)]
+    if placed < n:
+        return None
+    return _INSTANT if instant else makespan
 
 
 def _place(problem: SchedulingProblem, rule: str) -> list[tuple[int, int, int, int]] | None:
