@@ -16,6 +16,7 @@ from functools import cached_property
 
 from hindsched.core.domain import Attempt, Domain, Outcome
 from hindsched.core.dynamics import possible_outcomes
+from hindsched.core.model import Task
 from hindsched.core.state import Phase, State
 
 __all__ = ["SchedulingProblem", "determinize"]
@@ -158,18 +159,25 @@ class _Layout:
     precedence and releases, and the modes the domain plans the same in every state
     (None for a task whose planned durations depend on the state)."""
 
+    agents: tuple[str, ...]
     ids: tuple[str, ...]
     modes: tuple[tuple[tuple[int, int], ...] | None, ...]
     edges: tuple[tuple[int, int], ...]
     releases: tuple[tuple[int, int, tuple[int, ...]], ...]
 
 
+def _planned_modes(state: State, domain: Domain, task: Task) -> tuple[tuple[int, int], ...]:
+    """Every mode of a pending ``task`` as determinized: ``(agent index, planned duration)``."""
+    agent_index = state.problem.agent_index
+    none: frozenset[Attempt] = frozenset()
+    plan = domain.planned_duration
+    return tuple((agent_index[a], plan(state, task.id, a, none)) for a in task.durations)
+
+
 def _layout(state: State, domain: Domain) -> _Layout:
     problem = state.problem
     index = problem.task_index
     agent_index = problem.agent_index
-    planned = domain.planned_duration
-    none: frozenset[Attempt] = frozenset()
     # a contingency's problem keeps its parent's agents and tasks (the same objects):
     # their static modes are remembered per task, so a new problem plans only new tasks
     known = domain._memo("_static_modes", _TASKS_KEPT)
@@ -178,12 +186,11 @@ def _layout(state: State, domain: Domain) -> _Layout:
     for t in problem.tasks:
         entry = known.find(t)
         if entry is None or entry[0] is not agents:
-            static = None
-            if domain.planned_is_static(t):
-                static = tuple((agent_index[a], planned(state, t.id, a, none)) for a in t.durations)
+            static = _planned_modes(state, domain, t) if domain.planned_is_static(t) else None
             entry = known.put(t, (agents, static))
         modes.append(entry[1])
     return _Layout(
+        agents=tuple(a.id for a in agents),
         ids=tuple(t.id for t in problem.tasks),
         modes=tuple(modes),
         edges=tuple((index[a], index[b]) for a, b in problem.edges),
@@ -273,7 +280,6 @@ def _determinize_plain(state: State, domain: Domain) -> SchedulingProblem:
     for new, old in enumerate(keep):
         position[old] = new
     agent_index = problem.agent_index
-    planned = domain.planned_duration
     none: frozenset[Attempt] = frozenset()
     modes: list[tuple[tuple[int, int], ...]] = []
     running: list[int] = []
@@ -287,12 +293,9 @@ def _determinize_plain(state: State, domain: Domain) -> SchedulingProblem:
             running.append(new)
             continue
         static = layout.modes[old]
-        if static is None:
-            task = problem.tasks[old]
-            static = tuple(
-                (agent_index[a], planned(state, task.id, a, none)) for a in task.durations
-            )
-        modes.append(static)
+        modes.append(
+            static if static is not None else _planned_modes(state, domain, problem.tasks[old])
+        )
     precedence = tuple(
         (position[a], position[b]) for a, b in layout.edges if position[a] >= 0 and position[b] >= 0
     )
@@ -307,7 +310,7 @@ def _determinize_plain(state: State, domain: Domain) -> SchedulingProblem:
         else:
             releases.append((agent, position[until]))
     return SchedulingProblem(
-        agents=tuple(a.id for a in problem.agents),
+        agents=layout.agents,
         tasks=tuple(layout.ids[i] for i in keep),
         modes=tuple(modes),
         precedence=precedence,

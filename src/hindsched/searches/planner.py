@@ -238,8 +238,9 @@ class Planner:
             if job is not None:
                 schedule = next(solved)
                 self.solve_time_s += schedule.wall_time_s
-                self._store(problem, schedule, job[0], limit)
-            schedule = self._cache[problem]
+                schedule = self._store(problem, schedule, job[0], limit)
+            else:
+                schedule = self._cache[problem]
             if not schedule.has_solution:
                 yield None
                 continue
