@@ -55,9 +55,10 @@ def test_identical_states_give_equal_hashable_problems(tiny):
     assert one == two and hash(one) == hash(two)
 
 
-def _walk_states(domain, problem, steps=40):
+def _walk_states(domain, problem, steps=40, failures=None):
     """States along one run of the most likely outcomes, with a failing outcome every
-    third epoch where there is one (grown problems, running tests, done tasks)."""
+    third epoch where there is one (grown problems, running tests, done tasks), at most
+    ``failures`` of them."""
     from hindsched.core.dynamics import transitions
 
     state, out = State.initial(problem), []
@@ -75,7 +76,10 @@ def _walk_states(domain, problem, steps=40):
         out.append(state)
         options = transitions(state, domain)
         failed = [t for t in options if any(not e.outcome.nominal for e in t.events)]
-        state = failed[0].state if failed and k % 3 == 0 else options[0].state
+        fail = failed and k % 3 == 0 and (failures is None or failures > 0)
+        if fail and failures is not None:
+            failures -= 1
+        state = failed[0].state if fail else options[0].state
         out.append(state)
     return out
 
@@ -94,3 +98,19 @@ def test_determinizing_without_failing_or_forbidden_attempts_takes_the_same_prob
         assert fast == slow and fast.name == slow.name and fast.forbidden == ()
         again = determinize(state, domain)  # from the remembered layout
         assert again == fast and hash(again) == hash(fast)
+
+
+def test_states_derived_along_a_run_keep_their_running_tasks_and_goal_test():
+    # with_updates and with_problem update their parent's running tasks and done count
+    # instead of scanning every task: along a whole run (failures, grown problems, the
+    # goal) they must be what a state built anew finds
+    from hindsched.domains.failure_testing import FailureTestingDomain
+
+    domain = FailureTestingDomain({"regime": "paper", "assemblies": 1, "tasks": 20, "seed": 4})
+    states = _walk_states(domain, domain.generate(), steps=200, failures=2)
+    assert states[-1].is_goal and len(states[-1].tasks) > 20  # a failure grew the problem
+    for s in states:
+        fresh = State(s.time, s.problem, tuple(s.tasks))
+        assert s.running == fresh.running
+        assert s.is_goal == fresh.is_goal
+        assert hash(s) == hash(fresh)

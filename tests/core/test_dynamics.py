@@ -109,7 +109,11 @@ def test_derived_states_hash_as_the_same_state_built_anew(tiny):
         child = tr.state
         anew = State(child.time, child.problem, tuple(child.tasks))
         assert child == anew and hash(child) == hash(anew)
+        # the running tasks and the goal test are updated from the parent's too
+        assert child.running == anew.running and child.is_goal == anew.is_goal
         grown = [t for t in transitions(s, domain) if len(t.state.problem.tasks) > 5]
         assert grown  # a failure adds a redo task: with_problem grew the state
         g = grown[0].state
-        assert hash(g) == hash(State(g.time, g.problem, tuple(g.tasks)))
+        fresh = State(g.time, g.problem, tuple(g.tasks))
+        assert hash(g) == hash(fresh)
+        assert g.running == fresh.running and g.is_goal == fresh.is_goal

@@ -80,12 +80,25 @@ class State:
         return self.of(task_id).phase is Phase.DONE
 
     @cached_property
+    def _running_at(self) -> tuple[int, ...]:
+        """Indices of the running tasks, in problem order (a derived state updates its
+        parent's: :meth:`with_updates`)."""
+        running = Phase.RUNNING
+        return tuple(i for i, ts in enumerate(self.tasks) if ts.phase is running)
+
+    @cached_property
+    def _done_count(self) -> int:
+        """How many tasks are done (updated like :attr:`_running_at`)."""
+        done = Phase.DONE
+        return sum(ts.phase is done for ts in self.tasks)
+
+    @cached_property
     def running(self) -> tuple[tuple[str, str, int], ...]:
         """Running tasks as ``(task, agent, start)``."""
+        tasks, states = self.problem.tasks, self.tasks
         return tuple(
-            (t.id, ts.agent, ts.start)  # type: ignore[misc]
-            for t, ts in zip(self.problem.tasks, self.tasks, strict=True)
-            if ts.phase is Phase.RUNNING
+            (tasks[i].id, states[i].agent, states[i].start)  # type: ignore[misc]
+            for i in self._running_at
         )
 
     @cached_property
@@ -106,7 +119,7 @@ class State:
     @cached_property
     def is_goal(self) -> bool:
         """Every task done (asked at every backup through a state's tree node)."""
-        return all(ts.phase is Phase.DONE for ts in self.tasks)
+        return self._done_count == len(self.tasks)
 
     # -- agent views --------------------------------------------------------------------------
     @cached_property
@@ -134,12 +147,23 @@ class State:
         tasks = list(self.tasks)
         index = self.problem.task_index
         total = self._tasks_hash
+        running = set(self._running_at)
+        done = self._done_count
         for task_id, ts in updates.items():
             i = index[task_id]
-            total += hash((i, ts)) - hash((i, tasks[i]))
+            old = tasks[i]
+            total += hash((i, ts)) - hash((i, old))
+            done += (ts.phase is Phase.DONE) - (old.phase is Phase.DONE)
+            if ts.phase is Phase.RUNNING:
+                running.add(i)
+            else:
+                running.discard(i)
             tasks[i] = ts
         state = State(self.time if time is None else time, self.problem, tuple(tasks))
-        state.__dict__["_tasks_hash"] = total & _MASK  # what the cached property would give
+        # what the cached properties would give, in as many steps as tasks changed
+        state.__dict__["_tasks_hash"] = total & _MASK
+        state.__dict__["_running_at"] = tuple(sorted(running))
+        state.__dict__["_done_count"] = done
         return state
 
     def with_problem(self, problem: Problem) -> State:
@@ -152,6 +176,8 @@ class State:
             state = State(self.time, problem, self.tasks + (_PENDING,) * (len(problem.tasks) - n))
             total = self._tasks_hash + sum(hash((i, _PENDING)) for i in range(n, len(state.tasks)))
             state.__dict__["_tasks_hash"] = total & _MASK
+            state.__dict__["_running_at"] = self._running_at
+            state.__dict__["_done_count"] = self._done_count
             return state
         old = {t.id: ts for t, ts in zip(self.problem.tasks, self.tasks, strict=True)}
         return State(self.time, problem, tuple(old.get(t.id, _PENDING) for t in problem.tasks))

@@ -244,16 +244,15 @@ class FailureTestingDomain(Domain):
     def planned_duration(
         self, state: State, task: str, agent: str, failing: frozenset[Attempt] = frozenset()
     ) -> int:
-        """An assembly task's nominal duration (its failure is latent); a test's as planned."""
-        t = state.problem.task(task)
-        if t.kind != TEST:
-            return t.durations[agent]
-        return self.planned_outcome(state, task, agent, failing).duration
+        """The nominal duration: an assembly task's failure is latent, and every outcome of a
+        test, passed or failed, takes the test's own time (a failure adds rework tasks, not
+        time to the test; see :func:`_test_outcomes`)."""
+        return state.problem.task(task).durations[agent]
 
     def planned_is_static(self, task: Task) -> bool:
-        """An assembly task's planned duration is its nominal one; a test's depends on who
-        did the tasks it covers."""
-        return task.kind != TEST
+        """True for every task: planned durations are the nominal ones, whoever did the
+        tasks a test covers (:meth:`planned_duration`)."""
+        return True
 
     def culprits(
         self, state: State, task: str, agent: str, outcome: Outcome

@@ -96,9 +96,16 @@ def _tails(problem: SchedulingProblem) -> list[int]:
     """Longest fastest-mode work from each task to the end (for most-work-remaining)."""
     order = problem.topological_order or tuple(range(len(problem.tasks)))
     fastest = [m[0][1] if len(m) == 1 else min((d for _, d in m), default=0) for m in problem.modes]
+    succs = problem.successors
     tail = [0] * len(problem.tasks)
     for i in reversed(order):
-        tail[i] = fastest[i] + max((tail[j] for j in problem.successors[i]), default=0)
+        after = succs[i]
+        if not after:
+            tail[i] = fastest[i]
+        elif len(after) == 1:  # most HTN order is a chain
+            tail[i] = fastest[i] + tail[after[0]]
+        else:
+            tail[i] = fastest[i] + max([tail[j] for j in after])
     return tail
 
 
