@@ -1,9 +1,11 @@
 from __future__ import annotations
 
+import pytest
+
 from hindsched.core.domain import Domain, Outcome
 from hindsched.core.dynamics import advance, apply_action, make_action
 from hindsched.core.scheduling import determinize
-from hindsched.core.state import SUCCESS, State
+from hindsched.core.state import SUCCESS, Phase, State
 
 
 def test_initial_state_gives_every_task_with_all_modes(tiny):
@@ -84,12 +86,36 @@ def _walk_states(domain, problem, steps=40, failures=None):
     return out
 
 
-def test_determinizing_without_failing_or_forbidden_attempts_takes_the_same_problem():
+def _tests_take_longer_later(options):
+    """failure_testing with a test's planned duration depending on the state (longer the
+    more tasks are done): the layout cannot keep those modes, each state plans them."""
+    from hindsched.domains.failure_testing import TEST, FailureTestingDomain
+
+    class Later(FailureTestingDomain):
+        def planned_duration(self, state, task, agent, failing=frozenset()):
+            base = super().planned_duration(state, task, agent, failing)
+            if state.problem.task(task).kind != TEST:
+                return base
+            return base + sum(ts.phase is Phase.DONE for ts in state.tasks) % 3
+
+        def planned_is_static(self, task):
+            return task.kind != TEST
+
+    return Later(options)
+
+
+@pytest.mark.parametrize("state_dependent", [False, True])
+def test_determinizing_without_failing_or_forbidden_attempts_takes_the_same_problem(
+    state_dependent,
+):
     # the hot path reuses what every state of a problem shares; the general path builds
-    # everything per state (a forbidden attempt of no task changes nothing but the path)
+    # everything per state (a forbidden attempt of no task changes nothing but the path);
+    # with modes that depend on the state, the hot path plans those in each state
     from hindsched.domains.failure_testing import FailureTestingDomain
 
-    domain = FailureTestingDomain({"regime": "paper", "assemblies": 1, "tasks": 20, "seed": 4})
+    options = {"regime": "paper", "assemblies": 1, "tasks": 20, "seed": 4}
+    make = _tests_take_longer_later if state_dependent else FailureTestingDomain
+    domain = make(options)
     states = _walk_states(domain, domain.generate())
     assert any(len(s.problem.tasks) > 20 for s in states) and any(s.running for s in states)
     for state in states:
