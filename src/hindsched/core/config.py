@@ -160,13 +160,24 @@ def resolve_plugin(kind: str, spec: PluginSpec, where: str) -> ResolvedPlugin:
     return ResolvedPlugin(kind, spec.name, cls, options, spec.title)
 
 
-def resolve_search(spec: SearchSpec, where: str) -> ResolvedPlugin:
-    """Resolve a search entry and, if it names one, its own solver (``where.solver``)."""
+def resolve_search(
+    spec: SearchSpec, where: str, default_solver: ResolvedPlugin | None = None
+) -> ResolvedPlugin:
+    """Resolve a search entry and, if it names one, its own solver (``where.solver``);
+    the search checks its options against the solver it will run with (its own, else
+    ``default_solver``, the config's)."""
     search = resolve_plugin("search", spec, where)
-    if spec.solver is None:
-        return search
-    solver = resolve_plugin("solver", spec.solver, f"{where}.solver")
-    return dataclasses.replace(search, solver=solver)
+    if spec.solver is not None:
+        solver = resolve_plugin("solver", spec.solver, f"{where}.solver")
+        search = dataclasses.replace(search, solver=solver)
+    runs_with = search.solver or default_solver
+    check = getattr(search.cls, "check_solver", None)
+    if runs_with is not None and check is not None:
+        try:
+            check(search.options, runs_with.cls, runs_with.options)
+        except HindschedError as err:
+            raise ConfigError(f"{where}: {err}") from None
+    return search
 
 
 @dataclass(frozen=True)
@@ -196,7 +207,9 @@ def load_run_config(path: str | Path, data: Mapping[str, Any] | None = None) -> 
             None if config.domain is None else resolve_plugin("domain", config.domain, "domain")
         )
         solver = resolve_plugin("solver", config.solver, "solver")
-        searches = tuple(resolve_search(s, f"searches[{i}]") for i, s in enumerate(config.searches))
+        searches = tuple(
+            resolve_search(s, f"searches[{i}]", solver) for i, s in enumerate(config.searches)
+        )
     except ConfigError as err:
         raise ConfigError(f"{path}: {err}") from None
     labels = [s.title for s in config.searches]

@@ -46,6 +46,13 @@ class Search:
     def __init__(self, options: PluginOptions | Mapping[str, Any] | None = None) -> None:
         self.options = coerce_options(self.Options, options, f"search {self.name}")
 
+    @classmethod
+    def check_solver(
+        cls, options: PluginOptions, solver: type[Solver], solver_options: PluginOptions
+    ) -> None:
+        """Raise an input error if ``options`` cannot run with this solver (called when a
+        configuration is loaded, before anything runs); every pairing is fine by default."""
+
     def reset(self, seed: int = 0) -> None:
         """Forget what earlier runs learnt; called before every simulated run."""
 

@@ -230,7 +230,9 @@ def resolve_experiment(config: ExperimentConfig, path: Path) -> Experiment:
     """Resolve a validated configuration's plugins (files relative to ``path``'s folder)."""
     try:
         solver = resolve_plugin("solver", config.solver, "solver")
-        searches = tuple(resolve_search(s, f"searches[{i}]") for i, s in enumerate(config.searches))
+        searches = tuple(
+            resolve_search(s, f"searches[{i}]", solver) for i, s in enumerate(config.searches)
+        )
         domains = {
             c.label: None
             if c.domain is None

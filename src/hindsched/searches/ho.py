@@ -59,7 +59,7 @@ from pydantic import Field
 from hindsched.core.domain import Attempt, Domain, Scenario
 from hindsched.core.dynamics import Action
 from hindsched.core.errors import InvalidActionError
-from hindsched.core.options import PluginOptions
+from hindsched.core.options import PluginOptions, coerce_options
 from hindsched.core.plugins import get_plugin
 from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
@@ -123,6 +123,13 @@ class HOOptions(PluginOptions):
     )
     max_time_s: float | None = Field(
         default=None, gt=0, description="stop a decision's search after this wall time"
+    )
+    root_solver: dict[str, Any] = Field(
+        default_factory=dict,
+        description="solver options changed for one solve from the root at every decision, "
+        "the subtree reused or not (e.g. {max_deterministic_time: 1.0} when the tree's calls "
+        "get less work): the tree then holds the plan reactive replanning with those options "
+        "follows; empty: the root is solved like any call, when its tree is new",
     )
     reuse_tree: bool = Field(
         default=True, description="keep the subtree of the state reached at the next decision"
@@ -219,8 +226,20 @@ class HindsightOptimization(Search):
         self._pool = SolvePool(self.options.workers)
         self.reset()
 
+    @classmethod
+    def check_solver(
+        cls, options: PluginOptions, solver: type[Solver], solver_options: PluginOptions
+    ) -> None:
+        """``root_solver``'s changes must be options of the solver the search runs with."""
+        changes = getattr(options, "root_solver", None)
+        if changes:
+            data = {**solver_options.model_dump(), **changes}
+            coerce_options(solver.Options, data, "root_solver")
+
     def reset(self, seed: int = 0) -> None:
         self._planner: Planner | None = None
+        self._root_planner: Planner | None = None
+        self._root_base: Solver | None = None
         self._tree: PolicyTree | None = None
         self._estimates: tuple[Domain, Planner] | None = None
         self._candidates: list[Candidate] = []
@@ -237,7 +256,8 @@ class HindsightOptimization(Search):
             return self._decide_on_scenarios(state, domain, solver)
         began = time.perf_counter()
         planner = self._planner_for(domain, solver)
-        calls0, hits0, solving0 = planner.calls, planner.hits, planner.solve_time_s
+        root_planner = self._root_planner_for(domain, solver)
+        calls0, hits0, solving0 = self._counters(planner, root_planner)
         tree = self._tree_for(state, domain)
         run = _Run(self.options, tree, planner, began)
         if self.options.reuse_budget:
@@ -250,7 +270,9 @@ class HindsightOptimization(Search):
         if recent:
             run.overhead_s = max(o for o, _ in recent)
             run.root_overhead_s = max(r for _, r in recent)
-        if not tree.root.explored:
+        if root_planner is not None:
+            run.solve_root(root_planner)
+        elif not tree.root.explored:
             run.recover(tree.root)
         run.explore()
         run.exploit()
@@ -264,11 +286,12 @@ class HindsightOptimization(Search):
             )
         best = self._keep_optimistic(tree, planner, best)
         self._tree = tree
+        calls1, hits1, solving1 = self._counters(planner, root_planner)
         stats = {
             **run.counts,
-            "solver_calls": planner.calls - calls0,
-            "cache_hits": planner.hits - hits0,
-            "solver_s": round(planner.solve_time_s - solving0, 4),
+            "solver_calls": calls1 - calls0,
+            "cache_hits": hits1 - hits0,
+            "solver_s": round(solving1 - solving0, 4),
             "tree_states": tree.state_nodes,
             "tree_actions": tree.action_nodes,
             "root_actions": len(tree.root.children),
@@ -376,6 +399,27 @@ class HindsightOptimization(Search):
         if p is None or p.domain is not domain or p.solver is not solver:
             self._planner = Planner(domain, solver, self.options.time_limit_s, self._pool)
         return self._planner  # type: ignore[return-value]
+
+    def _root_planner_for(self, domain: Domain, solver: Solver) -> Planner | None:
+        """The planner of the root's solve with ``root_solver``'s options (None without)."""
+        if not self.options.root_solver:
+            return None
+        p = self._root_planner
+        if p is None or p.domain is not domain or self._root_base is not solver:
+            root = solver.with_options(**self.options.root_solver)
+            self._root_planner = Planner(domain, root, self.options.time_limit_s, self._pool)
+            self._root_base = solver
+        return self._root_planner
+
+    @staticmethod
+    def _counters(*planners: Planner | None) -> tuple[int, int, float]:
+        """Calls, cache hits and solving seconds of the planners, summed."""
+        ps = [p for p in planners if p is not None]
+        return (
+            sum(p.calls for p in ps),
+            sum(p.hits for p in ps),
+            sum(p.solve_time_s for p in ps),
+        )
 
     def _tree_for(self, state: State, domain: Domain) -> PolicyTree:
         old = self._tree
@@ -538,6 +582,16 @@ class _Run:
 
     def recover(self, node: StateNode) -> None:
         self.iterate(node, False, False)
+
+    def solve_root(self, planner: Planner) -> None:
+        """The root's recovery call by ``planner`` (the root's own solver), whether or not
+        the root was explored: the plan it gives is merged into the tree like any other."""
+        calls = self.planner
+        self.planner = planner
+        try:
+            self.recover(self.tree.root)
+        finally:
+            self.planner = calls
 
     def iterate(self, node: StateNode, mitigate: bool, prevent: bool) -> None:
         """Determinize the selected state three ways, solve, integrate in a fixed order."""
