@@ -97,8 +97,10 @@ def main() -> int:
             runs[case, args.baseline, i]["makespan"] - runs[case, method, i]["makespan"]
             for i in bounded
         )
-        base_mean = statistics.fmean(runs[case, args.baseline, i]["makespan"] for i in bounded)
-        room_pct = 100 * room / len(bounded) / base_mean if bounded else float("nan")
+        room_pct = float("nan")  # no run with a proven bound: no room to measure
+        if bounded:
+            base_mean = statistics.fmean(runs[case, args.baseline, i]["makespan"] for i in bounded)
+            room_pct = 100 * room / len(bounded) / base_mean
         share = 100 * gain / room if room else float("nan")
         fails = statistics.fmean(runs[case, method, i]["n_failures"] for i in pairs)
         meds = [runs[case, method, i]["planning_time_median_s"] for i in pairs]
