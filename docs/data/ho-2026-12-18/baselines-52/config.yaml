@@ -1,0 +1,23 @@
+# Code of commit 8fba510. Bounds: the committed ones (docs/data/table2-room/paper-52); recompute the
+# table: python docs/data/ho-2026-12-17/room.py DIR docs/data/table2-room/paper-52 docs/data/ho-2026-12-18/paper-52-calls-30
+name: baselines-52
+description: >
+  Table II's 52-task case in the paper regime, runs 0-29 of docs/data/table2-room/paper-52
+  (the 5 Table II instances, seeds 100-104, scenario seed 0), the baselines beside the
+  default ho of ho52.yaml: reactive (exact CP-SAT, rerun to check the pairing), the paper's
+  R-MILP (the highs MILP, 10 s per call, 1 thread: wall-clock limited, so not
+  bit-reproducible), prevent-all, and 1-step lookahead.
+solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
+bound: false
+cases:
+  - {label: paper-52, domain: {name: incapacitated, regime: paper, assemblies: 2, seed: 100}, instances: 5}
+searches:
+  - {name: reactive}
+  - {name: reactive, label: r-milp, solver: {name: highs, time_limit_s: 10, threads: 1}}
+  - {name: prevent-all}
+  - {name: lookahead}
+runs: 30
+seed: 0
+proposed: lookahead
+gantt: [lookahead, lookahead]
+executor: {name: process, workers: 2}

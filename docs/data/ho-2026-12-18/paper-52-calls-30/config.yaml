@@ -1,0 +1,21 @@
+# Code of commit 8fba510. Bounds: the committed ones (docs/data/table2-room/paper-52); recompute the
+# table: python docs/data/ho-2026-12-17/room.py DIR docs/data/table2-room/paper-52
+name: ho-52-calls-30
+description: >
+  Table II's 52-task case in the paper regime (the 5 Table II instances, seeds 100-104,
+  scenario seed 0: the runs of docs/data/table2-room/paper-52, whose reactive runs and
+  clairvoyant bounds it is compared with; reactive rerun here to check the pairing), the
+  default ho at Table II's budgets (20 / 40 calls) and the studies' work (1.0 per call):
+  paper-52-calls.yaml, of which one run had been measured, over runs 0-29.
+solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
+bound: false
+cases:
+  - {label: paper-52, domain: {name: incapacitated, regime: paper, assemblies: 2, seed: 100}, instances: 5}
+searches:
+  - {name: reactive}
+  - {name: ho, exploration_calls: 20, exploitation_calls: 40}
+runs: 30
+seed: 0
+proposed: ho
+gantt: [ho, ho]
+executor: {name: process, workers: 2}
