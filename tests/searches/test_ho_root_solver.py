@@ -8,8 +8,10 @@ from pathlib import Path
 import pytest
 
 from hindsched.core.domain import Scenario
+from hindsched.core.dynamics import check_action
 from hindsched.core.errors import ConfigError
 from hindsched.core.plugins import get_plugin
+from hindsched.core.schedule import Schedule, Status
 from hindsched.core.simulator import simulate
 from hindsched.core.state import State
 from hindsched.experiments.config import load_experiment
@@ -97,6 +99,7 @@ def test_runs_with_a_root_solver_are_feasible_and_reproducible():
     [
         ("{max_deterministic_tim: 1.0}", r"root_solver.max_deterministic_tim: unknown key"),
         ("{time_limit_s: -1}", r"root_solver.time_limit_s: Input should be greater than 0"),
+        ("{time_limit_s: 5}, value: scenarios", r"root_solver is an option of value: tree"),
     ],
 )
 def test_a_root_solver_the_solver_does_not_take_is_one_line_at_load(tmp_path, root, message):
@@ -108,4 +111,24 @@ def test_a_root_solver_the_solver_does_not_take_is_one_line_at_load(tmp_path, ro
     path.write_text(text.replace("../../examples", str(DATA.parents[1] / "examples")))
     with pytest.raises(ConfigError, match=message) as info:
         load_experiment(path)
-    assert "\n" not in str(info.value) and ": searches[1]: root_solver." in str(info.value)
+    assert "\n" not in str(info.value) and ": searches[1]: " in str(info.value)
+
+
+class _Nothing(CpSatSolver):
+    """A solver that never finds a schedule (a root call cut short with nothing)."""
+
+    def _solve(self, problem, warm_start, time_limit_s):
+        return Schedule(Status.UNKNOWN, solver="nothing")
+
+
+def test_a_root_call_that_finds_nothing_leaves_a_reused_tree_alive():
+    domain, problem = _cell()
+    cheap = _cheap()
+    ho = HindsightOptimization({**HO, "root_solver": ROOT})
+    ((_, d, _),) = _walk(ho, domain, State.initial(problem), cheap, 1)
+    kids = [c for c in ho._tree.root.children[d.action].children.values() if c.explored]
+    reached = max(kids, key=lambda c: c.prob).state
+    ho._root_planner = Planner(domain, _Nothing({"workers": 1}))  # kept: same domain, solver
+    d2 = ho.decide(reached, domain, cheap)
+    assert not ho._tree.root.dead and ho._root_planner.calls == 1
+    check_action(reached, d2.action)

@@ -54,7 +54,7 @@ from collections import deque
 from collections.abc import Callable, Iterator, Mapping
 from typing import Any, Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from hindsched.core.domain import Attempt, Domain, Scenario
 from hindsched.core.dynamics import Action
@@ -212,6 +212,12 @@ class HOOptions(PluginOptions):
     batch: int = Field(
         default=4, ge=1, description="scenarios per batch of rollouts (budgets checked between)"
     )
+
+    @model_validator(mode="after")
+    def _root_solver_is_the_tree_s(self) -> HOOptions:
+        if self.root_solver and self.value != "tree":
+            raise ValueError("root_solver is an option of value: tree")
+        return self
 
 
 class HindsightOptimization(Search):
@@ -677,7 +683,9 @@ class _Run:
 
     def _integrate(self, kind: str, start: StateNode, plan: Plan | None) -> None:
         if plan is None:
-            if kind == "recovery":
+            # a recovery start without a plan is a dead end, but not a root that has
+            # actions already (``solve_root`` on a reused tree whose call found nothing)
+            if kind == "recovery" and not start.children:
                 self.tree.mark_dead(start)
             return
         merged = self.tree.integrate(start, plan.trajectory, plan.schedule, kind)
