@@ -14,7 +14,9 @@ failures per run and the planning time per decision (the runs record each run's 
 and maximum decision time: the table gives the median of the per-run medians, and the
 median, 95th percentile and maximum of the per-run maxima, an upper bound of the
 decisions' own 95th percentile). Where a baseline appears in several directories, their
-makespans must agree run by run (the check that they are the same scenarios).
+makespans must agree run by run (the check that they are the same scenarios). With
+``--unproven lower`` (or ``best``) the runs whose bound is not proven optimal count too,
+at their proven lower bound (or at their best schedule).
 """
 
 from __future__ import annotations
@@ -52,6 +54,13 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", type=Path, nargs="+")
     parser.add_argument("--baseline", default="reactive")
+    parser.add_argument(
+        "--unproven",
+        choices=("skip", "lower", "best"),
+        default="skip",
+        help="bounds not proven optimal: left out (the tables' figures), or counted at their "
+        "proven lower bound (the largest room) or at their best schedule (the smallest)",
+    )
     args = parser.parse_args()
     runs: dict[tuple[str, str, int], dict] = {}
     bounds: dict[tuple[str, int], int] = {}
@@ -68,8 +77,12 @@ def main() -> int:
                 return 2
             runs[key] = r
         for b in _lines(bp) if bp else []:
-            if b.get("status") == "ok" and b.get("optimal"):
+            if b.get("status") != "ok" or b.get("makespan") is None:
+                continue
+            if b.get("optimal") or args.unproven == "lower":
                 bounds[(str(b["case"]), int(b["seed"]))] = int(b["bound"])
+            elif args.unproven == "best":
+                bounds[(str(b["case"]), int(b["seed"]))] = int(b["makespan"])
     from scipy import stats as st
 
     print(

@@ -683,9 +683,7 @@ class _Run:
 
     def _integrate(self, kind: str, start: StateNode, plan: Plan | None) -> None:
         if plan is None:
-            # a recovery start without a plan is a dead end, but not a root that has
-            # actions already (``solve_root`` on a reused tree whose call found nothing)
-            if kind == "recovery" and not start.children:
+            if kind == "recovery":
                 self.tree.mark_dead(start)
             return
         merged = self.tree.integrate(start, plan.trajectory, plan.schedule, kind)

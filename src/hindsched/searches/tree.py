@@ -241,7 +241,10 @@ class PolicyTree:
         return act
 
     def mark_dead(self, node: StateNode) -> None:
-        """A state the solver found no plan from: never select it again."""
+        """A state the solver found no plan from: never select it again. A state with
+        actions already is no dead end (a reused root whose call found nothing): kept."""
+        if node.children:
+            return
         node.dead = True
         node.held = False
         self.backup(node)
