@@ -244,8 +244,7 @@ class HindsightOptimization(Search):
 
     def reset(self, seed: int = 0) -> None:
         self._planner: Planner | None = None
-        self._root_planner: Planner | None = None
-        self._root_base: Solver | None = None
+        self._root: tuple[Solver, Planner] | None = None  # (the run's solver, the root's planner)
         self._tree: PolicyTree | None = None
         self._estimates: tuple[Domain, Planner] | None = None
         self._candidates: list[Candidate] = []
@@ -407,15 +406,16 @@ class HindsightOptimization(Search):
         return self._planner  # type: ignore[return-value]
 
     def _root_planner_for(self, domain: Domain, solver: Solver) -> Planner | None:
-        """The planner of the root's solve with ``root_solver``'s options (None without)."""
+        """The planner of the root's solve with ``root_solver``'s options (None without).
+
+        Kept while the domain and the run's solver stay the same, as ``_planner_for``.
+        """
         if not self.options.root_solver:
             return None
-        p = self._root_planner
-        if p is None or p.domain is not domain or self._root_base is not solver:
+        if self._root is None or self._root[1].domain is not domain or self._root[0] is not solver:
             root = solver.with_options(**self.options.root_solver)
-            self._root_planner = Planner(domain, root, self.options.time_limit_s, self._pool)
-            self._root_base = solver
-        return self._root_planner
+            self._root = (solver, Planner(domain, root, self.options.time_limit_s, self._pool))
+        return self._root[1]
 
     @staticmethod
     def _counters(*planners: Planner | None) -> tuple[int, int, float]:
