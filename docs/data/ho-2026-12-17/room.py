@@ -16,7 +16,9 @@ median, 95th percentile and maximum of the per-run maxima, an upper bound of the
 decisions' own 95th percentile). Where a baseline appears in several directories, their
 makespans must agree run by run (the check that they are the same scenarios). With
 ``--unproven lower`` (or ``best``) the runs whose bound is not proven optimal count too,
-at their proven lower bound (or at their best schedule).
+at their proven lower bound (or at their best schedule). With ``--by instance`` (or
+``failures``) each row is split by the run's problem (or by the baseline's failures in
+the run: 0, 1, 2, 3+), the group named after the method.
 """
 
 from __future__ import annotations
@@ -50,6 +52,47 @@ def _pct(values: list[float], q: float) -> float:
     return v[lo] + (v[hi] - v[lo]) * (k - lo)
 
 
+def _group(by: str, base: dict) -> str:
+    if by == "instance":
+        return str(base["problem"])
+    if by == "failures":
+        n = int(base["n_failures"])
+        return f"{n} failure(s) of the baseline" if n < 3 else "3+ failures of the baseline"
+    return ""
+
+
+def _row(case, label, method, pairs, runs, bounds, baseline) -> str:
+    """One table row: ``method`` against ``baseline`` on the runs ``pairs`` of ``case``."""
+    from scipy import stats as st
+
+    base = [runs[case, baseline, i]["makespan"] for i in pairs]
+    mine = [runs[case, method, i]["makespan"] for i in pairs]
+    d = [b - m for b, m in zip(base, mine, strict=True)]
+    se = statistics.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else 0.0
+    p = st.ttest_rel(base, mine).pvalue if len(d) > 1 and se > 0 else float("nan")
+    better, same = sum(x > 0 for x in d), sum(x == 0 for x in d)
+    bounded = [i for i in pairs if (case, i) in bounds]
+    room = sum(runs[case, baseline, i]["makespan"] - bounds[case, i] for i in bounded)
+    gain = sum(
+        runs[case, baseline, i]["makespan"] - runs[case, method, i]["makespan"] for i in bounded
+    )
+    room_pct = float("nan")  # no run with a proven bound: no room to measure
+    if bounded:
+        base_mean = statistics.fmean(runs[case, baseline, i]["makespan"] for i in bounded)
+        room_pct = 100 * room / len(bounded) / base_mean
+    share = 100 * gain / room if room else float("nan")
+    fails = statistics.fmean(runs[case, method, i]["n_failures"] for i in pairs)
+    meds = [runs[case, method, i]["planning_time_median_s"] for i in pairs]
+    maxs = [runs[case, method, i]["planning_time_max_s"] for i in pairs]
+    return (
+        f"| {case} | {label} | {len(pairs)} | {statistics.fmean(mine):.1f} | "
+        f"{statistics.fmean(d):+.1f} ± {se:.1f} | {p:.2g} | {better} / {same} / "
+        f"{len(d) - better - same} | {len(bounded)} | {room_pct:.1f} % | {share:.0f} % | "
+        f"{fails:.2f} | {statistics.median(meds):.2f} / {statistics.median(maxs):.2f}, "
+        f"{_pct(maxs, 0.95):.2f}, {max(maxs):.2f} |"
+    )
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", type=Path, nargs="+")
@@ -60,6 +103,12 @@ def main() -> int:
         default="skip",
         help="bounds not proven optimal: left out (the tables' figures), or counted at their "
         "proven lower bound (the largest room) or at their best schedule (the smallest)",
+    )
+    parser.add_argument(
+        "--by",
+        choices=("none", "instance", "failures"),
+        default="none",
+        help="split each row by the run's problem or by the baseline's failures in the run",
     )
     args = parser.parse_args()
     runs: dict[tuple[str, str, int], dict] = {}
@@ -83,8 +132,6 @@ def main() -> int:
                 bounds[(str(b["case"]), int(b["seed"]))] = int(b["bound"])
             elif args.unproven == "best":
                 bounds[(str(b["case"]), int(b["seed"]))] = int(b["makespan"])
-    from scipy import stats as st
-
     print(
         "| case | method | runs | method mean | baseline − method (paired) | p | "
         "better / same / worse | runs with bound | room | captured | failures/run | "
@@ -96,35 +143,12 @@ def main() -> int:
             continue
         idx = sorted(i for c, m, i in runs if (c, m) == (case, method))
         pairs = [i for i in idx if (case, args.baseline, i) in runs]
-        if not pairs:
-            continue
-        base = [runs[case, args.baseline, i]["makespan"] for i in pairs]
-        mine = [runs[case, method, i]["makespan"] for i in pairs]
-        d = [b - m for b, m in zip(base, mine, strict=True)]
-        se = statistics.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else 0.0
-        p = st.ttest_rel(base, mine).pvalue if len(d) > 1 and se > 0 else float("nan")
-        better, same = sum(x > 0 for x in d), sum(x == 0 for x in d)
-        bounded = [i for i in pairs if (case, i) in bounds]
-        room = sum(runs[case, args.baseline, i]["makespan"] - bounds[case, i] for i in bounded)
-        gain = sum(
-            runs[case, args.baseline, i]["makespan"] - runs[case, method, i]["makespan"]
-            for i in bounded
-        )
-        room_pct = float("nan")  # no run with a proven bound: no room to measure
-        if bounded:
-            base_mean = statistics.fmean(runs[case, args.baseline, i]["makespan"] for i in bounded)
-            room_pct = 100 * room / len(bounded) / base_mean
-        share = 100 * gain / room if room else float("nan")
-        fails = statistics.fmean(runs[case, method, i]["n_failures"] for i in pairs)
-        meds = [runs[case, method, i]["planning_time_median_s"] for i in pairs]
-        maxs = [runs[case, method, i]["planning_time_max_s"] for i in pairs]
-        print(
-            f"| {case} | {method} | {len(pairs)} | {statistics.fmean(mine):.1f} | "
-            f"{statistics.fmean(d):+.1f} ± {se:.1f} | {p:.2g} | {better} / {same} / "
-            f"{len(d) - better - same} | {len(bounded)} | {room_pct:.1f} % | {share:.0f} % | "
-            f"{fails:.2f} | {statistics.median(meds):.2f} / {statistics.median(maxs):.2f}, "
-            f"{_pct(maxs, 0.95):.2f}, {max(maxs):.2f} |"
-        )
+        groups: dict[str, list[int]] = {}
+        for i in pairs:
+            groups.setdefault(_group(args.by, runs[case, args.baseline, i]), []).append(i)
+        for group in sorted(groups):
+            label = method if args.by == "none" else f"{method} [{group}]"
+            print(_row(case, label, method, groups[group], runs, bounds, args.baseline))
     return 0
 
 
