@@ -14,7 +14,8 @@ failures per run and the planning time per decision (the runs record each run's 
 and maximum decision time: the table gives the median of the per-run medians, and the
 median, 95th percentile and maximum of the per-run maxima, an upper bound of the
 decisions' own 95th percentile). Where a baseline appears in several directories, their
-makespans must agree run by run (the check that they are the same scenarios). With
+makespans must agree run by run, and every run and bound of a seed must be of the same
+problem (the checks that they are the same scenarios). With
 ``--unproven lower`` (or ``best``) the runs whose bound is not proven optimal count too,
 at their proven lower bound (or at their best schedule). With ``--by instance`` (or
 ``failures``) each row is split by the run's problem (or by the baseline's failures in
@@ -113,6 +114,7 @@ def main() -> int:
     args = parser.parse_args()
     runs: dict[tuple[str, str, int], dict] = {}
     bounds: dict[tuple[str, int], int] = {}
+    problems: dict[tuple[str, int], str] = {}
     for d in args.dirs:
         rp, bp = _file(d, "runs.jsonl"), _file(d, "bounds.jsonl")
         if rp is None and bp is None:
@@ -132,6 +134,12 @@ def main() -> int:
                 bounds[(str(b["case"]), int(b["seed"]))] = int(b["bound"])
             elif args.unproven == "best":
                 bounds[(str(b["case"]), int(b["seed"]))] = int(b["makespan"])
+            problems[(str(b["case"]), int(b["seed"]))] = str(b["problem"])
+    for (case, _, seed), r in runs.items():  # a seed pairs runs of the same problem only
+        other = problems.setdefault((case, seed), str(r["problem"]))
+        if other != str(r["problem"]):
+            print(f"room.py: {case} seed {seed}: {r['problem']} and {other}", file=sys.stderr)
+            return 2
     print(
         "| case | method | runs | method mean | baseline − method (paired) | p | "
         "better / same / worse | runs with bound | room | captured | failures/run | "
