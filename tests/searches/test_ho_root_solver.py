@@ -64,9 +64,9 @@ def test_every_decision_holds_the_root_plan_of_the_root_solver():
         assert plan is not None
         assert plan.trajectory.actions[0] in actions
     # one root call per decision, the subtree reused or not; every call in the stats
-    assert ho._root is not None and ho._root[1].calls == 4
+    assert ho._root.planner is not None and ho._root.planner.calls == 4
     assert sum(d.stats["solver_calls"] for _, d, _ in walk) == (
-        ho._planner.calls + ho._root[1].calls
+        ho._planner.planner.calls + ho._root.planner.calls
     )
 
 
@@ -75,16 +75,17 @@ def test_the_tree_calls_keep_the_run_solver():
     cheap = _cheap()
     ho = HindsightOptimization({**HO, "root_solver": ROOT})
     _walk(ho, domain, State.initial(problem), cheap, 2)
-    assert ho._planner.solver is cheap and ho._planner.calls > 0
-    assert ho._root[0] is cheap and ho._root[1].solver.options.max_deterministic_time == 1.0
+    tree = ho._planner.planner
+    assert tree.solver is cheap and tree.calls > 0
+    kept = ho._root.planner
+    assert ho._root.key == (domain, cheap) and kept.solver.options.max_deterministic_time == 1.0
     assert cheap.options.max_deterministic_time == 0.005  # unchanged
-    kept = ho._root[1]
     assert ho._root_planner_for(domain, cheap) is kept
     other = _cheap()  # another run solver: a root planner of its own
-    assert ho._root_planner_for(domain, other) is not kept and ho._root[0] is other
+    assert ho._root_planner_for(domain, other) is not kept and ho._root.key[1] is other
     plain = HindsightOptimization(HO)
     _walk(plain, domain, State.initial(problem), cheap, 2)
-    assert plain._root is None
+    assert plain._root.planner is None
 
 
 def test_runs_with_a_root_solver_are_feasible_and_reproducible():
@@ -132,7 +133,8 @@ def test_a_root_call_that_finds_nothing_leaves_a_reused_tree_alive():
     ((_, d, _),) = _walk(ho, domain, State.initial(problem), cheap, 1)
     kids = [c for c in ho._tree.root.children[d.action].children.values() if c.explored]
     reached = max(kids, key=lambda c: c.prob).state
-    ho._root = (cheap, Planner(domain, _Nothing({"workers": 1})))  # kept: same domain, solver
+    # kept: the same domain and run solver
+    ho._root.hold(Planner(domain, _Nothing({"workers": 1})), domain, cheap)
     d2 = ho.decide(reached, domain, cheap)
-    assert not ho._tree.root.dead and ho._root[1].calls == 1
+    assert not ho._tree.root.dead and ho._root.planner.calls == 1
     check_action(reached, d2.action)

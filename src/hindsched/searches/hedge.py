@@ -117,7 +117,8 @@ class HedgedReplanning(Reactive):
 
     def reset(self, seed: int = 0) -> None:
         super().reset(seed)
-        self._planner = self._shared
+        if self._shared is not None:  # kept while the run's domain and solver are its own
+            self._planner.hold(self._shared, self._shared.domain, self._shared.solver)
         self._now: frozenset[Attempt] = frozenset()
 
     def _forbidden(self, state: State) -> frozenset[Attempt]:

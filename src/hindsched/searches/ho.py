@@ -65,7 +65,7 @@ from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import Phase, State
 from hindsched.searches.parallel import SolvePool
-from hindsched.searches.planner import Plan, Planner, Request
+from hindsched.searches.planner import KeptPlanner, Plan, Planner, Request
 from hindsched.searches.scenarios import (
     Candidate,
     Rollout,
@@ -243,10 +243,10 @@ class HindsightOptimization(Search):
             coerce_options(solver.Options, data, "root_solver")
 
     def reset(self, seed: int = 0) -> None:
-        self._planner: Planner | None = None
-        self._root: tuple[Solver, Planner] | None = None  # (the run's solver, the root's planner)
+        self._planner = KeptPlanner()  # the tree's, for (domain, run solver)
+        self._root = KeptPlanner()  # root_solver's, for (domain, run solver)
         self._tree: PolicyTree | None = None
-        self._estimates: tuple[Domain, Planner] | None = None
+        self._estimates = KeptPlanner()  # the estimator's, for (domain,)
         self._candidates: list[Candidate] = []
         self._expected = 0.0
         self._seed = seed
@@ -400,22 +400,25 @@ class HindsightOptimization(Search):
         )
 
     def _planner_for(self, domain: Domain, solver: Solver) -> Planner:
-        p = self._planner
-        if p is None or p.domain is not domain or p.solver is not solver:
-            self._planner = Planner(domain, solver, self.options.time_limit_s, self._pool)
-        return self._planner  # type: ignore[return-value]
+        return self._planner.get(
+            lambda: Planner(domain, solver, self.options.time_limit_s, self._pool), domain, solver
+        )
 
     def _root_planner_for(self, domain: Domain, solver: Solver) -> Planner | None:
         """The planner of the root's solve with ``root_solver``'s options (None without).
 
         Kept while the domain and the run's solver stay the same, as ``_planner_for``.
         """
-        if not self.options.root_solver:
+        changes = self.options.root_solver
+        if not changes:
             return None
-        if self._root is None or self._root[1].domain is not domain or self._root[0] is not solver:
-            root = solver.with_options(**self.options.root_solver)
-            self._root = (solver, Planner(domain, root, self.options.time_limit_s, self._pool))
-        return self._root[1]
+        return self._root.get(
+            lambda: Planner(
+                domain, solver.with_options(**changes), self.options.time_limit_s, self._pool
+            ),
+            domain,
+            solver,
+        )
 
     @staticmethod
     def _counters(*planners: Planner | None) -> tuple[int, int, float]:
@@ -447,11 +450,12 @@ class HindsightOptimization(Search):
         """Quick makespan estimates of states by the estimator solver, cached."""
         if self.options.unexplored != "estimate":
             return None
-        if self._estimates is None or self._estimates[0] is not domain:
+
+        def make() -> Planner:
             spec = dict(self.options.estimator)
-            solver = get_plugin("solver", str(spec.pop("name", "dispatch")))(spec)
-            self._estimates = (domain, Planner(domain, solver))
-        return self._estimates[1].makespan
+            return Planner(domain, get_plugin("solver", str(spec.pop("name", "dispatch")))(spec))
+
+        return self._estimates.get(make, domain).makespan
 
 
 class _Run:

@@ -41,7 +41,7 @@ from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
 from hindsched.searches.parallel import SolvePool
-from hindsched.searches.planner import Plan, Planner, Request
+from hindsched.searches.planner import KeptPlanner, Plan, Planner, Request
 from hindsched.searches.rollout import work_remaining
 
 __all__ = ["Lookahead", "LookaheadOptions"]
@@ -91,7 +91,7 @@ class Lookahead(Search):
         self.reset()
 
     def reset(self, seed: int = 0) -> None:
-        self._planner: Planner | None = None
+        self._planner = KeptPlanner()
 
     def close(self) -> None:
         """Stop worker processes."""
@@ -133,10 +133,9 @@ class Lookahead(Search):
         return Decision(action, value, stats, used)
 
     def _planner_for(self, domain: Domain, solver: Solver) -> Planner:
-        p = self._planner
-        if p is None or p.domain is not domain or p.solver is not solver:
-            self._planner = Planner(domain, solver, self.options.time_limit_s, self._pool)
-        return self._planner  # type: ignore[return-value]
+        return self._planner.get(
+            lambda: Planner(domain, solver, self.options.time_limit_s, self._pool), domain, solver
+        )
 
     def _candidates(
         self, state: State, planner: Planner, deadline: float | None = None

@@ -13,7 +13,7 @@ rule's plan can stand in for a first call that found nothing in its time.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import cast
 
@@ -26,7 +26,7 @@ from hindsched.core.state import State
 from hindsched.core.trajectory import Trajectory, extract_trajectory
 from hindsched.searches.parallel import SolvePool
 
-__all__ = ["Plan", "Planner", "Request", "time_share"]
+__all__ = ["KeptPlanner", "Plan", "Planner", "Request", "time_share"]
 
 
 def time_share(
@@ -280,6 +280,28 @@ class Planner:
 
 _UNSOLVED = object()  # no makespan is cached for a problem
 _RESOLVE_FACTOR = 2.0  # a cut schedule is solved again by a call with this much more time
+
+
+class KeptPlanner:
+    """One planner a search keeps while the objects it was made for stay the same.
+
+    ``get(make, domain, solver)`` returns the kept planner if it was made for these very
+    objects (compared by identity, as a run's domain and solver are), else a new one from
+    ``make``; its cache and counters then start afresh. ``hold`` keeps a planner made
+    elsewhere (one a caller shares) for the objects given."""
+
+    def __init__(self) -> None:
+        self.planner: Planner | None = None
+        self.key: tuple[object, ...] = ()
+
+    def get(self, make: Callable[[], Planner], *key: object) -> Planner:
+        same = len(key) == len(self.key) and all(a is b for a, b in zip(key, self.key, strict=True))
+        if self.planner is None or not same:
+            self.hold(make(), *key)
+        return self.planner  # type: ignore[return-value]
+
+    def hold(self, planner: Planner, *key: object) -> None:
+        self.planner, self.key = planner, key
 
 
 def _start(earlier: Schedule | None, hint: Schedule | None) -> Schedule | None:

@@ -27,7 +27,7 @@ from hindsched.core.schedule import Schedule, Status
 from hindsched.core.search import Decision, Search
 from hindsched.core.solver import Solver
 from hindsched.core.state import State
-from hindsched.searches.planner import Plan, Planner
+from hindsched.searches.planner import KeptPlanner, Plan, Planner
 
 __all__ = ["Reactive", "ReactiveOptions"]
 
@@ -61,8 +61,8 @@ class Reactive(Search):
         self.reset()
 
     def reset(self, seed: int = 0) -> None:
-        self._planner: Planner | None = None
-        self._fallback: Planner | None = None
+        self._planner = KeptPlanner()
+        self._fallback = KeptPlanner()
         self._expected: dict[State, Action] = {}
         self._schedule: Schedule | None = None
         self._makespan: int | None = None
@@ -129,15 +129,11 @@ class Reactive(Search):
         return frozenset()
 
     def _fallback_for(self, domain: Domain) -> Planner:
-        if self._fallback is None or self._fallback.domain is not domain:
-            self._fallback = Planner(domain, get_plugin("solver", "dispatch")({}))
-        return self._fallback
+        return self._fallback.get(
+            lambda: Planner(domain, get_plugin("solver", "dispatch")({})), domain
+        )
 
     def _planner_for(self, domain: Domain, solver: Solver) -> Planner:
-        if (
-            self._planner is None
-            or self._planner.domain is not domain
-            or (self._planner.solver is not solver)
-        ):
-            self._planner = Planner(domain, solver, self.options.time_limit_s)
-        return self._planner
+        return self._planner.get(
+            lambda: Planner(domain, solver, self.options.time_limit_s), domain, solver
+        )
