@@ -1,0 +1,253 @@
+"""Paired comparison of the runs of several experiment outputs (``hindsched compare``).
+
+A study too long for one sitting runs in chunks: configs that differ only in ``seed``
+and ``runs``, each leaving its own output directory. Run *i* of a config with
+``seed: S`` has scenario seed S + i and instance i mod ``instances``, so a chunk with
+``seed: 15`` continues one with ``seed: 0`` from run 15 on exactly when its seed is a
+multiple of the instance count. :func:`pool` reads the ``runs.jsonl`` and
+``bounds.jsonl`` (gzipped or not) of the directories and pairs runs by (case, scenario
+seed), refusing what cannot be the same scenario: a run recorded twice with different
+makespans, or runs and bounds of one seed on different problems. :func:`compare` then
+gives, per case and method, the paired ``baseline − method`` (mean, standard error,
+two-sided paired t p-value, better / same / worse), the captured share of the room
+``Σ(baseline − method) / Σ(baseline − bound)`` over the runs with a proven bound (see
+:mod:`hindsched.experiments.room`), failures per run and the planning time per decision.
+Runs record each run's median and longest decision, so the times are the median of the
+run medians and the median, 95th percentile and maximum of the run maxima (an upper
+bound of the decisions' own 95th percentile).
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from hindsched.core.errors import InputError
+from hindsched.experiments.store import read_runs
+
+__all__ = ["Pool", "Row", "as_json", "compare", "markdown", "pool"]
+
+Unproven = Literal["skip", "lower", "best"]
+By = Literal["none", "instance", "failures"]
+
+
+@dataclass
+class Pool:
+    """Runs by (case, method, scenario seed); bounds and problems by (case, seed)."""
+
+    runs: dict[tuple[str, str, int], dict[str, Any]] = field(default_factory=dict)
+    bounds: dict[tuple[str, int], int] = field(default_factory=dict)
+    problems: dict[tuple[str, int], str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Row:
+    """One method against the baseline on one group of a case's paired runs."""
+
+    case: str
+    method: str
+    group: str
+    runs: int
+    mean: float
+    diff_mean: float
+    diff_stderr: float
+    p: float | None
+    better: int
+    same: int
+    worse: int
+    bounded: int
+    room: float | None  # the baseline's room above the bound, a fraction
+    captured: float | None  # the method's share of it
+    failures: float
+    decision_s_median: float
+    decision_s_max_median: float
+    decision_s_max_p95: float
+    decision_s_max: float
+
+
+def _file(directory: Path, name: str) -> Path | None:
+    for p in (directory / name, directory / f"{name}.gz"):
+        if p.exists():
+            return p
+    return None
+
+
+def _records(path: Path) -> list[dict[str, Any]]:
+    try:
+        return read_runs(path)
+    except ValueError as err:  # not UTF-8 text
+        raise InputError(f"{path}: not a JSON-lines file ({err.__class__.__name__})") from None
+
+
+def _field(path: Path, record: dict[str, Any], key: str) -> Any:
+    if key not in record:
+        raise InputError(f"{path}: a record without {key!r}: not an experiment's output")
+    return record[key]
+
+
+_NEEDED = ("makespan", "problem", "n_failures", "planning_time_median_s", "planning_time_max_s")
+
+
+def pool(directories: Iterable[Path], unproven: Unproven = "skip") -> Pool:
+    """The runs and bounds of the directories, checked to pair (see the module docstring).
+
+    Bounds not proven optimal are left out (``skip``), or count at their proven lower
+    bound (``lower``: the largest room) or at their best schedule (``best``: the smallest).
+    """
+    out = Pool()
+    for d in directories:
+        d = Path(d)
+        if not d.is_dir():
+            raise InputError(f"{d}: not a directory")
+        rp, bp = _file(d, "runs.jsonl"), _file(d, "bounds.jsonl")
+        if rp is None and bp is None:
+            raise InputError(f"{d}: no runs.jsonl or bounds.jsonl")
+        for r in _records(rp) if rp else []:
+            if r.get("kind") == "bound":
+                continue
+            key = (
+                str(_field(rp, r, "case")),
+                str(_field(rp, r, "method")),
+                int(_field(rp, r, "seed")),
+            )
+            for k in _NEEDED:
+                _field(rp, r, k)
+            old = out.runs.get(key)
+            if old is not None and old["makespan"] != r["makespan"]:
+                raise InputError(
+                    f"{key[0]} {key[1]} seed {key[2]}: makespans differ between directories "
+                    f"({old['makespan']} and {r['makespan']}): not the same scenario or code"
+                )
+            out.runs[key] = r
+        for b in _records(bp) if bp else []:
+            if b.get("status") != "ok" or b.get("makespan") is None:
+                continue  # no bound (its time limit): the run counts without room
+            key2 = (str(_field(bp, b, "case")), int(_field(bp, b, "seed")))
+            if b.get("optimal") or unproven == "lower":
+                out.bounds[key2] = int(b["bound"])
+            elif unproven == "best":
+                out.bounds[key2] = int(b["makespan"])
+            out.problems[key2] = str(_field(bp, b, "problem"))
+    for (case, _, seed), r in out.runs.items():  # a seed pairs runs of the same problem only
+        other = out.problems.setdefault((case, seed), str(r["problem"]))
+        if other != str(r["problem"]):
+            raise InputError(
+                f"{case} seed {seed}: runs or bounds of {r['problem']} and of {other}: a chunk "
+                f"whose seed is not a multiple of the case's instances?"
+            )
+    return out
+
+
+def _group(by: By, base: dict[str, Any]) -> str:
+    if by == "instance":
+        return str(base["problem"])
+    if by == "failures":
+        n = int(base["n_failures"])
+        return f"{n} failure(s) of the baseline" if n < 3 else "3+ failures of the baseline"
+    return ""
+
+
+def _percentile(values: Sequence[float], q: float) -> float:
+    v = sorted(values)
+    k = (len(v) - 1) * q
+    lo, hi = math.floor(k), math.ceil(k)
+    return v[lo] + (v[hi] - v[lo]) * (k - lo)
+
+
+def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline: str) -> Row:
+    from scipy import stats
+
+    runs = p.runs
+    base = [float(runs[case, baseline, i]["makespan"]) for i in seeds]
+    mine = [float(runs[case, method, i]["makespan"]) for i in seeds]
+    d = [b - m for b, m in zip(base, mine, strict=True)]
+    se = statistics.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else 0.0
+    pvalue = float(stats.ttest_rel(base, mine).pvalue) if len(d) > 1 and se > 0 else None
+    better, same = sum(x > 0 for x in d), sum(x == 0 for x in d)
+    bounded = [i for i in seeds if (case, i) in p.bounds]
+    room = captured = None  # no run with a proven bound: no room to measure
+    if bounded:
+        excess = math.fsum(runs[case, baseline, i]["makespan"] - p.bounds[case, i] for i in bounded)
+        gain = math.fsum(
+            runs[case, baseline, i]["makespan"] - runs[case, method, i]["makespan"] for i in bounded
+        )
+        base_mean = statistics.fmean(runs[case, baseline, i]["makespan"] for i in bounded)
+        room = excess / len(bounded) / base_mean
+        captured = gain / excess if excess else None
+    medians = [float(runs[case, method, i]["planning_time_median_s"]) for i in seeds]
+    maxima = [float(runs[case, method, i]["planning_time_max_s"]) for i in seeds]
+    return Row(
+        case=case,
+        method=method,
+        group=group,
+        runs=len(seeds),
+        mean=statistics.fmean(mine),
+        diff_mean=statistics.fmean(d),
+        diff_stderr=se,
+        p=pvalue,
+        better=better,
+        same=same,
+        worse=len(d) - better - same,
+        bounded=len(bounded),
+        room=room,
+        captured=captured,
+        failures=statistics.fmean(float(runs[case, method, i]["n_failures"]) for i in seeds),
+        decision_s_median=statistics.median(medians),
+        decision_s_max_median=statistics.median(maxima),
+        decision_s_max_p95=_percentile(maxima, 0.95),
+        decision_s_max=max(maxima),
+    )
+
+
+def compare(p: Pool, baseline: str = "reactive", by: By = "none") -> list[Row]:
+    """One row per (case, method other than ``baseline``) and group of its paired runs."""
+    methods = {(c, m) for c, m, _ in p.runs}
+    if not any(m == baseline for _, m in methods):
+        found = ", ".join(sorted({m for _, m in methods})) or "none"
+        raise InputError(f"no runs of the baseline {baseline!r} (methods: {found})")
+    rows = []
+    for case, method in sorted(methods):
+        if method == baseline:
+            continue
+        seeds = sorted(i for c, m, i in p.runs if (c, m) == (case, method))
+        paired = [i for i in seeds if (case, baseline, i) in p.runs]
+        groups: dict[str, list[int]] = {}
+        for i in paired:
+            groups.setdefault(_group(by, p.runs[case, baseline, i]), []).append(i)
+        rows += [_row(p, case, method, g, groups[g], baseline) for g in sorted(groups)]
+    return rows
+
+
+def _num(value: float | None, fmt: str) -> str:
+    return "nan" if value is None else format(value, fmt)
+
+
+def markdown(rows: Sequence[Row]) -> str:
+    """The rows as the Markdown table of docs/sections/ho.md."""
+    lines = [
+        "| case | method | runs | method mean | baseline − method (paired) | p | "
+        "better / same / worse | runs with bound | room | captured | failures/run | "
+        "s/decision: median of run medians / median, p95, max of run maxima |",
+        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---|",
+    ]
+    for r in rows:
+        label = f"{r.method} [{r.group}]" if r.group else r.method
+        room = _num(None if r.room is None else 100 * r.room, ".1f")
+        captured = _num(None if r.captured is None else 100 * r.captured, ".0f")
+        lines.append(
+            f"| {r.case} | {label} | {r.runs} | {r.mean:.1f} | "
+            f"{r.diff_mean:+.1f} ± {r.diff_stderr:.1f} | {_num(r.p, '.2g')} | {r.better} / "
+            f"{r.same} / {r.worse} | {r.bounded} | {room} % | {captured} % | "
+            f"{r.failures:.2f} | {r.decision_s_median:.2f} / {r.decision_s_max_median:.2f}, "
+            f"{r.decision_s_max_p95:.2f}, {r.decision_s_max:.2f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def as_json(rows: Sequence[Row]) -> list[dict[str, Any]]:
+    """The rows as JSON-ready dicts (shares as fractions, ``None`` where unmeasured)."""
+    return [asdict(r) for r in rows]
