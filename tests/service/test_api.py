@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pickle
 import sqlite3
 
 import pytest
@@ -24,6 +25,7 @@ from hindsched.core.problem_file import dump_problem, read_problem
 from hindsched.core.simulator import simulate
 from hindsched.core.state import State
 from hindsched.service import create_app
+from hindsched.service.cells import code_version
 from hindsched.service.events import apply_event
 from hindsched.service.models import EventIn
 
@@ -265,12 +267,14 @@ def test_malformed_json_and_unknown_cells_are_4xx(client):
     assert client.get(f"/cells/{cell}/next?budget_s=-1").status_code == 422
 
 
-@pytest.mark.parametrize("lost", [False, True])
+@pytest.mark.parametrize("lost", [False, True, "old", "other"])
 def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path, config, lost):
     """Events are replayed and the search's snapshot restored: after a restart the next
     decision equals the one an uninterrupted server gives (ho keeps its tree). ``lost``:
     the server died before writing its last snapshot; the decisions after the one before
-    are taken again."""
+    are taken again. ``old``: the snapshot is in the format of an older version (no code
+    hash, ``ho``'s planner a bare field), ``other``: of other code: not restored, every
+    decision is taken again."""
 
     def drive(client, cell, upto):
         d = Driver(client, cell, read_problem(CELL), Domain(), seed=2)
@@ -288,11 +292,19 @@ def test_a_restarted_app_has_every_cell_and_decides_as_the_running_one(tmp_path,
         drive(c, cell, 3)
         before = c.get(f"/cells/{cell}").json()
         events = c.get(f"/cells/{cell}/events").json()
-    if lost:
+    if lost is True:
         with sqlite3.connect(tmp_path / "b.sqlite") as db:
             (seq,) = db.execute("SELECT seq FROM snapshots").fetchone()
             assert seq == before["last_decision"]["seq"] and seq > 0
             db.execute("DELETE FROM snapshots")  # died before any snapshot was written
+    if lost in ("old", "other"):
+        with sqlite3.connect(tmp_path / "b.sqlite") as db:
+            (blob,) = db.execute("SELECT blob FROM snapshots").fetchone()
+            version, domain, solver, search = pickle.loads(blob)
+            assert version == code_version()
+            search._planner = search._planner.planner  # as older versions kept it
+            old = (domain, solver, search) if lost == "old" else ("0" * 16, domain, solver, search)
+            db.execute("UPDATE snapshots SET blob = ?", (pickle.dumps(old),))
     with TestClient(create_app(config, tmp_path / "b.sqlite")) as c:
         assert c.get(f"/cells/{cell}").json() == before
         strip = lambda s: {k: v for k, v in s.items() if k != "last_decision"}  # noqa: E731

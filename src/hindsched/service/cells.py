@@ -8,7 +8,10 @@ and in any case before the cell's next decision, domain, solver and search are
 pickled together into the store. A
 restarted cell restores that snapshot and re-takes any decision stored after it
 (a crash in between), so its search is the one the running server had and the
-next decision is the one it would have made. (With call budgets, searches are
+next decision is the one it would have made. A snapshot is restored only by the code
+that wrote it (a hash of the package's source is pickled with it): after an upgrade the
+search objects' fields may have changed, so the cell starts a fresh search and re-takes
+every stored decision instead. (With call budgets, searches are
 deterministic; a decision under a wall-clock ``budget_s`` is not, and only its
 stored answer is exact.) Cells are loaded from the store
 lazily, on their first request, so a restart answers at once however many cells
@@ -24,7 +27,9 @@ of a served process's heap took 0.14-0.4 s, inside warm 52-task searches of 0.25
 from __future__ import annotations
 
 import contextlib
+import functools
 import gc
+import hashlib
 import logging
 import pickle
 import threading
@@ -58,6 +63,16 @@ from hindsched.service.views import (
 __all__ = ["Cell", "Cells", "UnknownCell"]
 
 log = logging.getLogger("hindsched.service")
+
+
+@functools.cache
+def code_version() -> str:
+    """A hash of the package's source files: what a snapshot must have been written by."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 class UnknownCell(HindschedError):
@@ -277,10 +292,18 @@ class Cells:
         since = -1
         if snap is not None:
             try:
-                cell.domain, cell.solver, cell.search = pickle.loads(snap[1])
+                version, *objects = pickle.loads(snap[1])
+                if version != code_version():
+                    raise ValueError("written by another version of hindsched")
+                cell.domain, cell.solver, cell.search = objects
                 since = snap[0]
             except Exception as err:  # a database written by another version: start afresh
-                log.warning("cell %d: search snapshot unreadable (%s); fresh search", cell_id, err)
+                log.warning(
+                    "cell %d: search snapshot not restored (%s); a fresh search re-takes its "
+                    "decisions",
+                    cell_id,
+                    err,
+                )
         cell.decisions = self.store.decisions(cell_id)
         redo = {n for n in cell.decisions if n > since}
         state = cell.state
@@ -401,7 +424,7 @@ class Cells:
     @staticmethod
     def _pickle(cell: Cell) -> bytes | None:
         try:
-            return pickle.dumps((cell.domain, cell.solver, cell.search), protocol=5)
+            return pickle.dumps((code_version(), cell.domain, cell.solver, cell.search), protocol=5)
         except Exception as err:  # e.g. a search holding worker processes
             log.warning("cell %d: search not snapshotted (%s)", cell.id, err)
             return None
