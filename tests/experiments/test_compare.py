@@ -177,11 +177,28 @@ def test_the_command_prints_markdown_or_json_and_writes_output(chunks, tmp_path,
         (lambda t: _write(t / "empty", "other.txt", []), "no runs.jsonl or bounds.jsonl"),
         (
             lambda t: _write(t / "junk", "runs.jsonl", [{"x": 1}, {"y": 2}]),
+            "a record without 'seed'",
+        ),
+        (
+            lambda t: _write(
+                t / "nocase",
+                "runs.jsonl",
+                [{k: v for k, v in _run("ho", 0, 9).items() if k != "case"}],
+            ),
             "a record without 'case'",
         ),
         (
             lambda t: _write(t / "only-ho", "runs.jsonl", [_run("ho", 0, 90)]),
             "no runs of the baseline",
+        ),
+        (
+            lambda t: _write(t / "text", "runs.jsonl", [{**_run("ho", 0, 90), "makespan": "90"}]),
+            "a record's 'makespan' is '90', not a number",
+        ),
+        (lambda t: _write(t / "list", "runs.jsonl", [[1, 2]]), "a record without 'seed'"),
+        (
+            lambda t: _write(t / "b", "bounds.jsonl", [{**_bound(0, 80), "seed": None}]),
+            "a record's 'seed' is None, not a number",
         ),
     ],
 )

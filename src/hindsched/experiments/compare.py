@@ -83,13 +83,17 @@ def _records(path: Path) -> list[dict[str, Any]]:
         raise InputError(f"{path}: not a JSON-lines file ({err.__class__.__name__})") from None
 
 
-def _field(path: Path, record: dict[str, Any], key: str) -> Any:
-    if key not in record:
+def _field(path: Path, record: Any, key: str, number: bool = False) -> Any:
+    """``record[key]``, which must be there (and a number, with ``number``)."""
+    if not isinstance(record, dict) or key not in record:
         raise InputError(f"{path}: a record without {key!r}: not an experiment's output")
-    return record[key]
+    value = record[key]
+    if number and (isinstance(value, bool) or not isinstance(value, int | float)):
+        raise InputError(f"{path}: a record's {key!r} is {value!r}, not a number")
+    return value
 
 
-_NEEDED = ("makespan", "problem", "n_failures", "planning_time_median_s", "planning_time_max_s")
+_NUMBERS = ("seed", "makespan", "n_failures", "planning_time_median_s", "planning_time_max_s")
 
 
 def pool(directories: Iterable[Path], unproven: Unproven = "skip") -> Pool:
@@ -107,15 +111,12 @@ def pool(directories: Iterable[Path], unproven: Unproven = "skip") -> Pool:
         if rp is None and bp is None:
             raise InputError(f"{d}: no runs.jsonl or bounds.jsonl")
         for r in _records(rp) if rp else []:
-            if r.get("kind") == "bound":
+            if isinstance(r, dict) and r.get("kind") == "bound":
                 continue
-            key = (
-                str(_field(rp, r, "case")),
-                str(_field(rp, r, "method")),
-                int(_field(rp, r, "seed")),
-            )
-            for k in _NEEDED:
-                _field(rp, r, k)
+            for k in _NUMBERS:
+                _field(rp, r, k, number=True)
+            key = (str(_field(rp, r, "case")), str(_field(rp, r, "method")), int(r["seed"]))
+            _field(rp, r, "problem")
             old = out.runs.get(key)
             if old is not None and old["makespan"] != r["makespan"]:
                 raise InputError(
@@ -124,9 +125,11 @@ def pool(directories: Iterable[Path], unproven: Unproven = "skip") -> Pool:
                 )
             out.runs[key] = r
         for b in _records(bp) if bp else []:
-            if b.get("status") != "ok" or b.get("makespan") is None:
+            if _field(bp, b, "status") != "ok" or b.get("makespan") is None:
                 continue  # no bound (its time limit): the run counts without room
-            key2 = (str(_field(bp, b, "case")), int(_field(bp, b, "seed")))
+            for k in ("seed", "bound", "makespan"):
+                _field(bp, b, k, number=True)
+            key2 = (str(_field(bp, b, "case")), int(b["seed"]))
             if b.get("optimal") or unproven == "lower":
                 out.bounds[key2] = int(b["bound"])
             elif unproven == "best":
