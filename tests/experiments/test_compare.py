@@ -66,25 +66,16 @@ FAILS = [1, 0, 2, 3]
 @pytest.fixture
 def chunks(tmp_path):
     """One study in two chunks (seeds 0-1, 2-3), the bounds in a third directory."""
-    a = _write(
-        tmp_path / "a",
-        "runs.jsonl",
-        [
+
+    def runs(seeds):
+        return [
             _run(m, i, v[i], FAILS[i])
             for m, v in (("reactive", REACTIVE), ("ho", HO))
-            for i in (0, 1)
-        ],
-    )
-    b = _write(
-        tmp_path / "b",
-        "runs.jsonl",
-        [
-            _run(m, i, v[i], FAILS[i])
-            for m, v in (("reactive", REACTIVE), ("ho", HO))
-            for i in (2, 3)
-        ],
-        gz=True,
-    )
+            for i in seeds
+        ]
+
+    a = _write(tmp_path / "a", "runs.jsonl", runs((0, 1)))
+    b = _write(tmp_path / "b", "runs.jsonl", runs((2, 3)), gz=True)
     bounds = [_bound(0, 80), _bound(1, 100), _bound(2, 95, optimal=False)]
     c = _write(tmp_path / "c", "bounds.jsonl", [*bounds, {**_bound(3, 0), "status": "time_limit"}])
     return [a, b, c]
