@@ -26,6 +26,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
+
 from hindsched.core.errors import InputError
 from hindsched.experiments.store import read_runs
 
@@ -154,13 +156,6 @@ def _group(by: By, base: dict[str, Any]) -> str:
     return ""
 
 
-def _percentile(values: Sequence[float], q: float) -> float:
-    v = sorted(values)
-    k = (len(v) - 1) * q
-    lo, hi = math.floor(k), math.ceil(k)
-    return v[lo] + (v[hi] - v[lo]) * (k - lo)
-
-
 def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline: str) -> Row:
     from scipy import stats
 
@@ -201,7 +196,7 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         failures=statistics.fmean(float(runs[case, method, i]["n_failures"]) for i in seeds),
         decision_s_median=statistics.median(medians),
         decision_s_max_median=statistics.median(maxima),
-        decision_s_max_p95=_percentile(maxima, 0.95),
+        decision_s_max_p95=float(np.percentile(maxima, 95)),
         decision_s_max=max(maxima),
     )
 
