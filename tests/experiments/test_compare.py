@@ -91,11 +91,14 @@ def test_pooled_chunks_give_the_paired_figures_worked_out_by_hand(chunks):
     # proven bounds of seeds 0 and 1 only: excess 20 + 20, gain 10 - 5
     assert row.bounded == 2 and row.captured == pytest.approx(5 / 40)
     assert row.room == pytest.approx(40 / 2 / 110)
+    # ho's own gap on those runs: (90 - 80) + (125 - 100) over 90 + 125
+    assert row.gap == pytest.approx(35 / 215)
     assert row.failures == 1.5  # ho failed 1, 0, 2 and 3 times
     assert (row.decision_s_median, row.decision_s_max) == (pytest.approx(0.25), 4.0)
     # the unproven bound of seed 2 at its lower bound (95) or its best schedule (102)
     (lower,) = compare(pool(chunks, "lower"))
     assert lower.bounded == 3 and lower.captured == pytest.approx(15 / 55)
+    assert lower.gap == pytest.approx((35 + 5) / 315)
     (best,) = compare(pool(chunks, "best"))
     assert best.captured == pytest.approx(15 / 48)
 
@@ -112,7 +115,7 @@ def test_rows_split_by_the_baselines_failures_and_by_instance(chunks):
     assert only.group == "p0" and only.runs == 4
     text = markdown(rows)
     assert text.count("\n") == 2 + len(rows)
-    assert all(line.count("|") == 13 for line in text.splitlines())
+    assert all(line.count("|") == 14 for line in text.splitlines())
 
 
 def test_a_run_recorded_twice_must_have_one_makespan(chunks, tmp_path):

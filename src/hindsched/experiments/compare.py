@@ -11,7 +11,9 @@ makespans, or runs and bounds of one seed on different problems. :func:`compare`
 gives, per case and method, the paired ``baseline − method`` (mean, standard error,
 two-sided paired t p-value, better / same / worse), the captured share of the room
 ``Σ(baseline − method) / Σ(baseline − bound)`` over the runs with a proven bound (see
-:mod:`hindsched.experiments.room`), failures per run and the planning time per decision.
+:mod:`hindsched.experiments.room`), the method's own gap to the bound
+``Σ(method − bound) / Σ method`` over the same runs (what is left for a better search,
+short of clairvoyance), failures per run and the planning time per decision.
 Runs record each run's median and longest decision, so the times are the median of the
 run medians and the median, 95th percentile and maximum of the run maxima (an upper
 bound of the decisions' own 95th percentile).
@@ -29,7 +31,7 @@ from typing import Any, Literal
 import numpy as np
 
 from hindsched.core.errors import InputError
-from hindsched.experiments.store import read_runs
+from hindsched.experiments.store import read_runs, stored_file
 
 __all__ = ["Pool", "Row", "as_json", "compare", "markdown", "pool"]
 
@@ -64,18 +66,12 @@ class Row:
     bounded: int
     room: float | None  # the baseline's room above the bound, a fraction
     captured: float | None  # the method's share of it
+    gap: float | None  # the method's own excess over the bound, a fraction of its mean
     failures: float
     decision_s_median: float
     decision_s_max_median: float
     decision_s_max_p95: float
     decision_s_max: float
-
-
-def _file(directory: Path, name: str) -> Path | None:
-    for p in (directory / name, directory / f"{name}.gz"):
-        if p.exists():
-            return p
-    return None
 
 
 def _records(path: Path) -> list[dict[str, Any]]:
@@ -109,7 +105,7 @@ def pool(directories: Iterable[Path], unproven: Unproven = "skip") -> Pool:
         d = Path(d)
         if not d.is_dir():
             raise InputError(f"{d}: not a directory")
-        rp, bp = _file(d, "runs.jsonl"), _file(d, "bounds.jsonl")
+        rp, bp = stored_file(d, "runs.jsonl"), stored_file(d, "bounds.jsonl")
         if rp is None and bp is None:
             raise InputError(f"{d}: no runs.jsonl or bounds.jsonl")
         for r in _records(rp) if rp else []:
@@ -167,7 +163,7 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
     pvalue = float(stats.ttest_rel(base, mine).pvalue) if len(d) > 1 and se > 0 else None
     better, same = sum(x > 0 for x in d), sum(x == 0 for x in d)
     bounded = [i for i in seeds if (case, i) in p.bounds]
-    room = captured = None  # no run with a proven bound: no room to measure
+    room = captured = gap = None  # no run with a proven bound: no room to measure
     if bounded:
         excess = math.fsum(runs[case, baseline, i]["makespan"] - p.bounds[case, i] for i in bounded)
         gain = math.fsum(
@@ -176,6 +172,8 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         base_mean = statistics.fmean(runs[case, baseline, i]["makespan"] for i in bounded)
         room = excess / len(bounded) / base_mean
         captured = gain / excess if excess else None
+        own = math.fsum(runs[case, method, i]["makespan"] for i in bounded)
+        gap = (own - math.fsum(p.bounds[case, i] for i in bounded)) / own
     medians = [float(runs[case, method, i]["planning_time_median_s"]) for i in seeds]
     maxima = [float(runs[case, method, i]["planning_time_max_s"]) for i in seeds]
     return Row(
@@ -193,6 +191,7 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         bounded=len(bounded),
         room=room,
         captured=captured,
+        gap=gap,
         failures=statistics.fmean(float(runs[case, method, i]["n_failures"]) for i in seeds),
         decision_s_median=statistics.median(medians),
         decision_s_max_median=statistics.median(maxima),
@@ -228,18 +227,19 @@ def markdown(rows: Sequence[Row]) -> str:
     """The rows as the Markdown table of docs/sections/ho.md."""
     lines = [
         "| case | method | runs | method mean | baseline − method (paired) | p | "
-        "better / same / worse | runs with bound | room | captured | failures/run | "
-        "s/decision: median of run medians / median, p95, max of run maxima |",
-        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---|",
+        "better / same / worse | runs with bound | room | captured | gap to bound | "
+        "failures/run | s/decision: median of run medians / median, p95, max of run maxima |",
+        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|",
     ]
     for r in rows:
         label = f"{r.method} [{r.group}]" if r.group else r.method
         room = _num(None if r.room is None else 100 * r.room, ".1f")
         captured = _num(None if r.captured is None else 100 * r.captured, ".0f")
+        gap = _num(None if r.gap is None else 100 * r.gap, ".1f")
         lines.append(
             f"| {r.case} | {label} | {r.runs} | {r.mean:.1f} | "
             f"{r.diff_mean:+.1f} ± {r.diff_stderr:.1f} | {_num(r.p, '.2g')} | {r.better} / "
-            f"{r.same} / {r.worse} | {r.bounded} | {room} % | {captured} % | "
+            f"{r.same} / {r.worse} | {r.bounded} | {room} % | {captured} % | {gap} % | "
             f"{r.failures:.2f} | {r.decision_s_median:.2f} / {r.decision_s_max_median:.2f}, "
             f"{r.decision_s_max_p95:.2f}, {r.decision_s_max:.2f} |"
         )

@@ -16,7 +16,7 @@ from typing import IO, Any
 from hindsched.core.errors import InputError
 from hindsched.experiments.specs import key_of
 
-__all__ = ["BoundStore", "ResultStore", "read_runs", "repaired_runs"]
+__all__ = ["BoundStore", "ResultStore", "read_runs", "repaired_runs", "stored_file"]
 
 
 class ResultStore:
@@ -114,16 +114,20 @@ def read_runs(path: Path) -> list[dict[str, Any]]:
     """The records of a ``runs.jsonl`` (gzipped or not, or of the one in a results
     directory), without the half-written last line of a run still going or killed."""
     if path.is_dir():
-        plain = path / "runs.jsonl"
-        path = (
-            plain
-            if plain.exists() or not (path / "runs.jsonl.gz").exists()
-            else plain.with_suffix(".jsonl.gz")
-        )
+        path = stored_file(path, "runs.jsonl") or path / "runs.jsonl"
     try:
         return _read_lines(path, None)[0]
     except OSError as err:
         raise InputError(f"{path}: cannot read: {err.strerror or err}") from None
+
+
+def stored_file(directory: Path, name: str) -> Path | None:
+    """``directory/name``, or else its gzipped form ``name.gz`` (how docs/data/ commits
+    an output), or ``None`` if neither exists."""
+    for path in (directory / name, directory / f"{name}.gz"):
+        if path.exists():
+            return path
+    return None
 
 
 def repaired_runs(path: Path, config_hash: str | None = None) -> list[dict[str, Any]]:
