@@ -115,7 +115,26 @@ def test_rows_split_by_the_baselines_failures_and_by_instance(chunks):
     assert only.group == "p0" and only.runs == 4
     text = markdown(rows)
     assert text.count("\n") == 2 + len(rows)
-    assert all(line.count("|") == 14 for line in text.splitlines())
+    assert all(line.count("|") == 15 for line in text.splitlines())
+
+
+def test_times_over_every_decision_when_every_run_recorded_them(chunks, tmp_path):
+    (row,) = compare(pool(chunks))
+    assert row.decision_s_every_p95 is None  # runs with their median and maximum only
+    times = {0: [0.0, 1.0], 1: [2.0], 2: [3.0, 4.0, 5.0], 3: [0.5]}
+    runs = [
+        {**_run(m, i, v[i], FAILS[i]), "planning_times_s": times[i] if m == "ho" else [0.0]}
+        for m, v in (("reactive", REACTIVE), ("ho", HO))
+        for i in range(4)
+    ]
+    (row,) = compare(pool([_write(tmp_path / "timed", "runs.jsonl", runs)]))
+    # ho's 7 decisions, sorted 0, 0.5, 1, 2, 3, 4, 5: median 2; p95 at rank 5.7: 4 + 0.7
+    assert row.decision_s_every_median == 2.0
+    assert row.decision_s_every_p95 == pytest.approx(4.7)
+    assert "| 2.00, 4.70 |" in markdown([row])
+    bad = _write(tmp_path / "bad", "runs.jsonl", [{**runs[0], "planning_times_s": ["x"]}])
+    with pytest.raises(InputError, match="'planning_times_s' is not a list of numbers"):
+        pool([bad])
 
 
 def test_a_run_recorded_twice_must_have_one_makespan(chunks, tmp_path):

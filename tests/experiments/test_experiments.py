@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+import csv
+import io
 import json
 import os
 import shutil
@@ -8,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from hindsched.core.errors import ConfigError, InputError
@@ -63,6 +66,22 @@ def test_every_run_is_a_valid_execution(finished):
     for r in rows(finished):
         ends = [e[3] for e in r["schedule"]]
         assert max(ends) == r["makespan"]
+
+
+def test_runs_record_every_decisions_time_and_timing_pools_them(finished):
+    every = []
+    for r in rows(finished):
+        times = r["planning_times_s"]
+        assert len(times) == r["decisions"] > 0
+        assert max(times) == r["planning_time_max_s"]
+        assert sum(times) == pytest.approx(r["planning_time_s"], abs=1e-3)
+        if (r["case"], r["method"]) == ("cell", "ho"):
+            every += times
+    timing = csv.DictReader(io.StringIO((finished / "timing.csv").read_text()))
+    (ho,) = [t for t in timing if (t["case"], t["method"]) == ("cell", "ho")]
+    assert int(ho["decisions"]) == len(every)
+    assert float(ho["decision_p95_s"]) == pytest.approx(np.percentile(every, 95), abs=1e-4)
+    assert "median, p95 over every decision" in (finished / "timing.md").read_text()
 
 
 def test_resume_after_an_interruption_repeats_nothing_and_summarises_the_same(

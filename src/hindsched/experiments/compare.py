@@ -16,7 +16,9 @@ two-sided paired t p-value, better / same / worse), the captured share of the ro
 short of clairvoyance), failures per run and the planning time per decision.
 Runs record each run's median and longest decision, so the times are the median of the
 run medians and the median, 95th percentile and maximum of the run maxima (an upper
-bound of the decisions' own 95th percentile).
+bound of the decisions' own 95th percentile); runs that record every decision's time
+(``planning_times_s``, since 2026-12-18) also give the median and 95th percentile over
+every decision.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ import numpy as np
 
 from hindsched.core.errors import InputError
 from hindsched.experiments.store import read_runs, stored_file
+from hindsched.experiments.summary import decision_quantiles
 
 __all__ = ["Pool", "Row", "as_json", "compare", "markdown", "pool"]
 
@@ -72,6 +75,8 @@ class Row:
     decision_s_max_median: float
     decision_s_max_p95: float
     decision_s_max: float
+    decision_s_every_median: float | None = None  # over every decision of the runs, when
+    decision_s_every_p95: float | None = None  # each run recorded its decisions' times
 
 
 def _records(path: Path) -> list[dict[str, Any]]:
@@ -115,6 +120,12 @@ def pool(directories: Iterable[Path], unproven: Unproven = "skip") -> Pool:
                 _field(rp, r, k, number=True)
             key = (str(_field(rp, r, "case")), str(_field(rp, r, "method")), int(r["seed"]))
             _field(rp, r, "problem")
+            times = r.get("planning_times_s")
+            if times is not None and (
+                not isinstance(times, list)
+                or any(isinstance(t, bool) or not isinstance(t, int | float) for t in times)
+            ):
+                raise InputError(f"{rp}: a record's 'planning_times_s' is not a list of numbers")
             old = out.runs.get(key)
             if old is not None and old["makespan"] != r["makespan"]:
                 raise InputError(
@@ -176,6 +187,7 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         gap = (own - math.fsum(p.bounds[case, i] for i in bounded)) / own
     medians = [float(runs[case, method, i]["planning_time_median_s"]) for i in seeds]
     maxima = [float(runs[case, method, i]["planning_time_max_s"]) for i in seeds]
+    every = decision_quantiles([runs[case, method, i] for i in seeds])
     return Row(
         case=case,
         method=method,
@@ -197,6 +209,8 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         decision_s_max_median=statistics.median(maxima),
         decision_s_max_p95=float(np.percentile(maxima, 95)),
         decision_s_max=max(maxima),
+        decision_s_every_median=every["decision_median_s"],
+        decision_s_every_p95=every["decision_p95_s"],
     )
 
 
@@ -228,20 +242,26 @@ def markdown(rows: Sequence[Row]) -> str:
     lines = [
         "| case | method | runs | method mean | baseline − method (paired) | p | "
         "better / same / worse | runs with bound | room | captured | gap to bound | "
-        "failures/run | s/decision: median of run medians / median, p95, max of run maxima |",
-        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|",
+        "failures/run | s/decision: median of run medians / median, p95, max of run maxima | "
+        "s/decision over every decision: median, p95 |",
+        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|---|",
     ]
     for r in rows:
         label = f"{r.method} [{r.group}]" if r.group else r.method
         room = _num(None if r.room is None else 100 * r.room, ".1f")
         captured = _num(None if r.captured is None else 100 * r.captured, ".0f")
         gap = _num(None if r.gap is None else 100 * r.gap, ".1f")
+        every = (
+            "–"
+            if r.decision_s_every_p95 is None or r.decision_s_every_median is None
+            else f"{r.decision_s_every_median:.2f}, {r.decision_s_every_p95:.2f}"
+        )
         lines.append(
             f"| {r.case} | {label} | {r.runs} | {r.mean:.1f} | "
             f"{r.diff_mean:+.1f} ± {r.diff_stderr:.1f} | {_num(r.p, '.2g')} | {r.better} / "
             f"{r.same} / {r.worse} | {r.bounded} | {room} % | {captured} % | {gap} % | "
             f"{r.failures:.2f} | {r.decision_s_median:.2f} / {r.decision_s_max_median:.2f}, "
-            f"{r.decision_s_max_p95:.2f}, {r.decision_s_max:.2f} |"
+            f"{r.decision_s_max_p95:.2f}, {r.decision_s_max:.2f} | {every} |"
         )
     return "\n".join(lines) + "\n"
 

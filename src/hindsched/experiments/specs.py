@@ -186,6 +186,7 @@ def record(spec: RunSpec, domain: Domain, problem: Problem, result: RunResult) -
         "planning_time_mean_s": round(statistics.fmean(times), 4) if times else 0.0,
         "planning_time_median_s": round(statistics.median(times), 4) if times else 0.0,
         "planning_time_max_s": round(max(times), 4) if times else 0.0,
+        "planning_times_s": [round(t, 4) for t in times],  # every decision's, in order
         "solver_calls": sum(int(s.get("solver_calls", 0)) for s in result.stats),
         "cache_hits": sum(int(s.get("cache_hits", 0)) for s in result.stats),
         "merged": sum(int(s.get("merged", 0)) for s in result.stats),

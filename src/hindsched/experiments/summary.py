@@ -24,6 +24,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from hindsched.core.problem_file import write_atomic
 from hindsched.experiments.config import ExperimentConfig
 from hindsched.experiments.room import room_of
@@ -135,9 +137,26 @@ def timing(rows: Sequence[dict[str, Any]], config: ExperimentConfig) -> list[dic
                     ),
                     "max_decision_s": round(max(r["planning_time_max_s"] for r in rs), 3),
                     "total_s": round(sum(r["planning_time_s"] for r in rs), 2),
+                    **decision_quantiles(rs),
                 }
             )
     return out
+
+
+def decision_quantiles(rows: Sequence[dict[str, Any]]) -> dict[str, float | int | None]:
+    """Median and 95th percentile over every decision of the runs (linear interpolation),
+    from the per-decision times runs record; ``None`` if a run did not record them (runs
+    written before they did record only their own median and longest decision)."""
+    if any(not isinstance(r.get("planning_times_s"), list) for r in rows):
+        return {"decisions": None, "decision_median_s": None, "decision_p95_s": None}
+    times = [float(t) for r in rows for t in r["planning_times_s"]]
+    if not times:
+        return {"decisions": 0, "decision_median_s": None, "decision_p95_s": None}
+    return {
+        "decisions": len(times),
+        "decision_median_s": round(float(np.percentile(times, 50)), 4),
+        "decision_p95_s": round(float(np.percentile(times, 95)), 4),
+    }
 
 
 def write_summaries(
@@ -345,13 +364,25 @@ def _timing_markdown(times: Sequence[dict[str, Any]], config: ExperimentConfig) 
     lines = [
         f"# {config.name}: planning time per decision (wall clock)",
         "",
-        "| case | method | runs | mean (s) | median (s) | max (s) | total (s) |",
-        "|---|---|---:|---:|---:|---:|---:|",
+        "| case | method | runs | mean (s) | median (s) | max (s) | total (s) | "
+        "decisions | median, p95 over every decision (s) |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---|",
     ]
     for t in times:
+        every = (
+            "–"
+            if t["decision_p95_s"] is None
+            else f"{t['decision_median_s']:.3f}, {t['decision_p95_s']:.3f}"
+        )
         lines.append(
             f"| {t['case']} | {t['method']} | {t['runs']} | "
             f"{t['mean_per_decision_s']:.3f} | {t['median_per_decision_s']:.3f} | "
-            f"{t['max_decision_s']:.2f} | {t['total_s']:.1f} |"
+            f"{t['max_decision_s']:.2f} | {t['total_s']:.1f} | "
+            f"{'–' if t['decisions'] is None else t['decisions']} | {every} |"
         )
+    lines += [
+        "",
+        "Median (s) is the median of the runs' median decisions; the last column is over "
+        "every decision of every run.",
+    ]
     return "\n".join(lines) + "\n"
