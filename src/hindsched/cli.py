@@ -280,7 +280,17 @@ def cmd_assess(args: argparse.Namespace) -> int:
 def cmd_compare(args: argparse.Namespace) -> int:
     from hindsched.experiments.compare import as_json, compare, markdown, pool
 
-    rows = compare(pool(args.dirs, args.unproven), args.baseline, args.by)
+    picked: dict[Path, list[str]] = {}
+    for text in args.pick:
+        where, sep, names = text.rpartition(":")
+        methods = [m for m in names.split(",") if m]
+        if not sep or not where or not methods:
+            raise InputError(f"--pick {text}: expected DIR:METHOD[,METHOD...]")
+        picked.setdefault(Path(where), []).extend(methods)
+    if not args.dirs and not picked:
+        raise InputError("compare: give at least one DIR (or --pick DIR:METHODS)")
+    dirs = [*args.dirs, *(d for d in picked if d not in args.dirs)]
+    rows = compare(pool(dirs, args.unproven, picked), args.baseline, args.by)
     text = json.dumps(as_json(rows), indent=2) + "\n" if args.json else markdown(rows)
     _emit(text, args.output)
     return 0
@@ -420,7 +430,15 @@ def build_parser() -> argparse.ArgumentParser:
         "compare", help="pair the runs of experiment outputs (chunks of one study) with a baseline"
     )
     p.add_argument(
-        "dirs", nargs="+", type=Path, metavar="DIR", help="experiment output directories"
+        "dirs", nargs="*", type=Path, metavar="DIR", help="experiment output directories"
+    )
+    p.add_argument(
+        "--pick",
+        action="append",
+        default=[],
+        metavar="DIR:METHODS",
+        help="also pool DIR, but only the runs of these methods (comma-separated; "
+        "repeatable), e.g. when another experiment used a method's label for other options",
     )
     p.add_argument("--baseline", default="reactive", help="the method compared with (reactive)")
     p.add_argument(

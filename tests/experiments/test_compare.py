@@ -145,6 +145,26 @@ def test_a_run_recorded_twice_must_have_one_makespan(chunks, tmp_path):
         pool([*chunks, other])
 
 
+def test_pick_pools_some_methods_of_a_directory_that_reused_a_label(chunks, tmp_path, capsys):
+    """Another experiment's "ho" had other options: only its lookahead runs are pooled."""
+    other = [_run("ho", 1, 300), _run("lookahead", 0, 95), _run("lookahead", 1, 118)]
+    d = _write(tmp_path / "other", "runs.jsonl", other)
+    with pytest.raises(InputError, match="ho seed 1: makespans differ"):
+        pool([*chunks, d])
+    rows = compare(pool([*chunks, d], methods={d: ["lookahead"]}))
+    assert [(r.method, r.runs, r.diff_mean) for r in rows] == [
+        ("ho", 4, 6.25),
+        ("lookahead", 2, 3.5),
+    ]
+    assert main(["compare", *map(str, chunks), "--pick", f"{d}:lookahead,nothing"]) == 0
+    assert "| c | lookahead | 2 |" in capsys.readouterr().out
+    for bad in (f"{d}", f"{d}:", ":ho"):
+        assert main(["compare", *map(str, chunks), "--pick", bad]) == 2
+        assert "expected DIR:METHOD" in capsys.readouterr().err
+    assert main(["compare"]) == 2
+    assert "at least one DIR" in capsys.readouterr().err
+
+
 def test_runs_of_another_problem_under_a_seed_are_refused(chunks, tmp_path):
     shifted = _write(tmp_path / "s", "runs.jsonl", [_run("mcts", 2, 99, problem="p1")])
     with pytest.raises(InputError, match="seed 2: runs or bounds of p1 and of p0"):

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import statistics
-from collections.abc import Iterable, Sequence
+from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -99,15 +99,23 @@ def _field(path: Path, record: Any, key: str, number: bool = False) -> Any:
 _NUMBERS = ("seed", "makespan", "n_failures", "planning_time_median_s", "planning_time_max_s")
 
 
-def pool(directories: Iterable[Path], unproven: Unproven = "skip") -> Pool:
+def pool(
+    directories: Iterable[Path],
+    unproven: Unproven = "skip",
+    methods: Mapping[Path, Collection[str]] | None = None,
+) -> Pool:
     """The runs and bounds of the directories, checked to pair (see the module docstring).
 
     Bounds not proven optimal are left out (``skip``), or count at their proven lower
     bound (``lower``: the largest room) or at their best schedule (``best``: the smallest).
+    A directory in ``methods`` gives the runs of those methods only (another experiment
+    may have used a method's label for other options).
     """
     out = Pool()
+    picked = {Path(k): set(v) for k, v in (methods or {}).items()}
     for d in directories:
         d = Path(d)
+        only = picked.get(d)
         if not d.is_dir():
             raise InputError(f"{d}: not a directory")
         rp, bp = stored_file(d, "runs.jsonl"), stored_file(d, "bounds.jsonl")
@@ -115,6 +123,8 @@ def pool(directories: Iterable[Path], unproven: Unproven = "skip") -> Pool:
             raise InputError(f"{d}: no runs.jsonl or bounds.jsonl")
         for r in _records(rp) if rp else []:
             if isinstance(r, dict) and r.get("kind") == "bound":
+                continue
+            if only is not None and isinstance(r, dict) and r.get("method") not in only:
                 continue
             for k in _NUMBERS:
                 _field(rp, r, k, number=True)
