@@ -15,8 +15,9 @@ two-sided paired t p-value, better / same / worse), the captured share of the ro
 ``Σ(method − bound) / Σ method`` over the same runs (what is left for a better search,
 short of clairvoyance), failures per run and the planning time per decision.
 Runs record each run's median and longest decision, so the times are the median of the
-run medians and the median, 95th percentile and maximum of the run maxima (an upper
-bound of the decisions' own 95th percentile); runs that record every decision's time
+run medians and the median, 95th percentile and maximum of the run maxima (roughly an
+upper bound of the decisions' own 95th percentile, exactly so only when runs have equal
+numbers of decisions); runs that record every decision's time
 (``planning_times_s``, since 2026-12-18) also give the median and 95th percentile over
 every decision.
 """
