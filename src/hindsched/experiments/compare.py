@@ -87,12 +87,16 @@ def _records(path: Path) -> list[dict[str, Any]]:
         raise InputError(f"{path}: not a JSON-lines file ({err.__class__.__name__})") from None
 
 
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
 def _field(path: Path, record: Any, key: str, number: bool = False) -> Any:
     """``record[key]``, which must be there (and a number, with ``number``)."""
     if not isinstance(record, dict) or key not in record:
         raise InputError(f"{path}: a record without {key!r}: not an experiment's output")
     value = record[key]
-    if number and (isinstance(value, bool) or not isinstance(value, int | float)):
+    if number and not _is_number(value):
         raise InputError(f"{path}: a record's {key!r} is {value!r}, not a number")
     return value
 
@@ -132,9 +136,8 @@ def pool(
             key = (str(_field(rp, r, "case")), str(_field(rp, r, "method")), int(r["seed"]))
             _field(rp, r, "problem")
             times = r.get("planning_times_s")
-            if times is not None and (
-                not isinstance(times, list)
-                or any(isinstance(t, bool) or not isinstance(t, int | float) for t in times)
+            if times is not None and not (
+                isinstance(times, list) and all(_is_number(t) for t in times)
             ):
                 raise InputError(f"{rp}: a record's 'planning_times_s' is not a list of numbers")
             old = out.runs.get(key)
