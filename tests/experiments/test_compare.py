@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gzip
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -115,7 +116,25 @@ def test_rows_split_by_the_baselines_failures_and_by_instance(chunks):
     assert only.group == "p0" and only.runs == 4
     text = markdown(rows)
     assert text.count("\n") == 2 + len(rows)
-    assert all(line.count("|") == 15 for line in text.splitlines())
+    assert all(line.count("|") == 16 for line in text.splitlines())
+
+
+def test_the_p_value_over_instances_takes_each_problems_mean_as_one_observation(tmp_path):
+    # seeds 0 and 2 on problem p0, 1 and 3 on p1 (instance = seed mod 2)
+    runs = [
+        _run(m, i, v[i], FAILS[i], problem=f"p{i % 2}")
+        for m, v in (("reactive", REACTIVE), ("ho", HO))
+        for i in range(4)
+    ]
+    (row,) = compare(pool([_write(tmp_path / "two", "runs.jsonl", runs)]))
+    # reactive - ho: 10, -5, 10, 10; p0's mean 10, p1's 2.5: t = 6.25 / 3.75 on 1 d.f.,
+    # whose two-sided p-value is 1 - (2 / pi) atan(t) (Student's t with 1 d.f. is Cauchy)
+    assert row.instances == 2
+    assert row.instance_p == pytest.approx(1 - 2 / math.pi * math.atan(6.25 / 3.75))
+    assert f"| {row.instance_p:.2g} (2) |" in markdown([row])
+    (one,) = compare(pool([_write(tmp_path / "one", "runs.jsonl", runs[:1] + runs[4:5])]))
+    assert (one.instances, one.instance_p) == (1, None)  # one problem: nothing to test
+    assert "| nan (1) |" in markdown([one])
 
 
 def test_times_over_every_decision_when_every_run_recorded_them(chunks, tmp_path):

@@ -14,6 +14,11 @@ two-sided paired t p-value, better / same / worse), the captured share of the ro
 :mod:`hindsched.experiments.room`), the method's own gap to the bound
 ``Σ(method − bound) / Σ method`` over the same runs (what is left for a better search,
 short of clairvoyance), failures per run and the planning time per decision.
+The paired p-value treats every run as an observation; runs of one problem share its
+instance, and a search's early decisions are often the same for all of them, so the
+table also gives the p-value of a t-test over the problems' mean differences (each
+instance one observation): whether the difference holds across instances, not only
+across the scenarios of these ones.
 Runs record each run's median and longest decision, so the times are the median of the
 run medians and the median, 95th percentile and maximum of the run maxima (roughly an
 upper bound of the decisions' own 95th percentile, exactly so only when runs have equal
@@ -78,6 +83,8 @@ class Row:
     decision_s_max: float
     decision_s_every_median: float | None = None  # over every decision of the runs, when
     decision_s_every_p95: float | None = None  # each run recorded its decisions' times
+    instances: int = 0  # problems among the runs
+    instance_p: float | None = None  # the t-test over the problems' mean differences
 
 
 def _records(path: Path) -> list[dict[str, Any]]:
@@ -199,6 +206,13 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         captured = gain / excess if excess else None
         own = math.fsum(runs[case, method, i]["makespan"] for i in bounded)
         gap = (own - math.fsum(p.bounds[case, i] for i in bounded)) / own
+    by_problem: dict[str, list[float]] = {}
+    for i, x in zip(seeds, d, strict=True):
+        by_problem.setdefault(str(runs[case, baseline, i]["problem"]), []).append(x)
+    means = [statistics.fmean(v) for v in by_problem.values()]
+    instance_p = None  # one problem, or all alike: nothing to generalise from
+    if len(means) > 1 and statistics.stdev(means) > 0:
+        instance_p = float(stats.ttest_1samp(means, 0.0).pvalue)
     medians = [float(runs[case, method, i]["planning_time_median_s"]) for i in seeds]
     maxima = [float(runs[case, method, i]["planning_time_max_s"]) for i in seeds]
     every = decision_quantiles([runs[case, method, i] for i in seeds])
@@ -225,6 +239,8 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         decision_s_max=max(maxima),
         decision_s_every_median=every["decision_median_s"],
         decision_s_every_p95=every["decision_p95_s"],
+        instances=len(means),
+        instance_p=instance_p,
     )
 
 
@@ -257,8 +273,8 @@ def markdown(rows: Sequence[Row]) -> str:
         "| case | method | runs | method mean | baseline − method (paired) | p | "
         "better / same / worse | runs with bound | room | captured | gap to bound | "
         "failures/run | s/decision: median of run medians / median, p95, max of run maxima | "
-        "s/decision over every decision: median, p95 |",
-        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|---|",
+        "s/decision over every decision: median, p95 | p over instances (instances) |",
+        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|---|---:|",
     ]
     for r in rows:
         label = f"{r.method} [{r.group}]" if r.group else r.method
@@ -275,7 +291,8 @@ def markdown(rows: Sequence[Row]) -> str:
             f"{r.diff_mean:+.1f} ± {r.diff_stderr:.1f} | {_num(r.p, '.2g')} | {r.better} / "
             f"{r.same} / {r.worse} | {r.bounded} | {room} % | {captured} % | {gap} % | "
             f"{r.failures:.2f} | {r.decision_s_median:.2f} / {r.decision_s_max_median:.2f}, "
-            f"{r.decision_s_max_p95:.2f}, {r.decision_s_max:.2f} | {every} |"
+            f"{r.decision_s_max_p95:.2f}, {r.decision_s_max:.2f} | {every} | "
+            f"{_num(r.instance_p, '.2g')} ({r.instances}) |"
         )
     return "\n".join(lines) + "\n"
 
