@@ -18,21 +18,12 @@ from hindsched.core.state import State
 
 __all__ = ["WALL_CLOCK_STATS", "Decision", "Search"]
 
-WALL_CLOCK_STATS = (
-    "used_s",
-    "setup_s",
-    "tail_s",
-    "solver_s",
-    "collection_s",
-    "guessed",
-    "guesses_taken",
-)
-"""Keys of a decision's stats that report wall-clock time or depend on it: the only ones
-that differ between two runs of the same config and seed (under call or work budgets).
-``solver_s`` is the low-level calls' own time, summed over the workers that ran them;
-``collection_s``, which the simulator adds, the garbage collection made up for after the
-decision (:mod:`hindsched.core.collection`); ``guessed`` and ``guesses_taken``, ``ho``'s
-speculative calls on idle workers, depend on which calls had ended when a guess was due."""
+WALL_CLOCK_STATS = ("used_s", "setup_s", "tail_s", "solver_s", "collection_s")
+"""Keys of a decision's stats that report wall-clock time: the only ones that differ between
+two runs of the same config and seed (under call or work budgets). ``solver_s`` is the
+low-level calls' own time, summed over the workers that ran them; ``collection_s``, which
+the simulator adds, the garbage collection made up for after the decision
+(:mod:`hindsched.core.collection`)."""
 
 
 @dataclass(frozen=True)

@@ -121,12 +121,6 @@ class HOOptions(PluginOptions):
         "integrated oldest first while the workers solve the rest; the decision depends on "
         "it, never on workers (1: the paper's one leaf per iteration)",
     )
-    speculate: bool = Field(
-        default=True,
-        description="with workers > 1 and no max_time_s: a worker an iteration leaves idle "
-        "solves the recovery call of the leaf selected next if the iteration's plans changed "
-        "nothing, taken if that leaf is selected (the same decision, sooner)",
-    )
     max_time_s: float | None = Field(
         default=None, gt=0, description="stop a decision's search after this wall time"
     )
@@ -269,7 +263,6 @@ class HindsightOptimization(Search):
         planner = self._planner_for(domain, solver)
         root_planner = self._root_planner_for(domain, solver)
         calls0, hits0, solving0 = self._counters(planner, root_planner)
-        taken0 = self._pool.taken
         tree = self._tree_for(state, domain)
         run = _Run(self.options, tree, planner, began)
         if self.options.reuse_budget:
@@ -326,9 +319,6 @@ class HindsightOptimization(Search):
             "unexplored": tree.unexplored() if run.out_of_time() else 0,
         }
         stats.update(run.phases())
-        if run.speculating:
-            stats["guessed"] = run.guessed
-            stats["guesses_taken"] = self._pool.taken - taken0
         if self.options.reuse_budget:
             stats["inherited"] = run.inherited
         return Decision(best.action, best.cost, stats, time.perf_counter() - began)
@@ -488,11 +478,6 @@ class _Run:
         # with reuse_budget: trajectories of each mechanism the reused subtree already holds,
         # counted against this decision's budgets
         self.inherited: dict[str, int] = {}
-        # guesses of the next recovery call (speculate): how many were started
-        self.speculating = bool(
-            options.speculate and options.workers > 1 and self.deadline is None and options.recovery
-        )
-        self.guessed = 0
         self.counts = {
             "iterations": 0,
             "recovery": 0,
@@ -565,27 +550,6 @@ class _Run:
                 self.recover(node)
         finally:
             self.ended = time.perf_counter()
-
-    def _guess_after(self, node: StateNode) -> None:
-        """While the calls of an iteration from ``node`` are under way, start the recovery
-        call of the leaf selected next if their plans changed nothing (``node`` held out):
-        the next selection is often that leaf, whose call is then under way already
-        (:meth:`Planner.speculate`, on a worker the iteration leaves idle). Only under call
-        budgets with ``workers > 1``, and when a next recovery call is in the budget.
-        Holding and releasing a leaf recomputes the same best leaves: the tree is left as
-        it was, and so is the decision."""
-        o = self.o
-        if not self.speculating:
-            return
-        if node is self.tree.root or self.spent("recovery") + 1 >= o.exploitation_calls:
-            return  # the root's call may be root_solver's; no recovery call comes next
-        self.tree.hold(node)
-        try:
-            after = self.tree.select(self.o.ucb_c, self.o.ucb_relative)
-        finally:
-            self.tree.release(node)
-        if after is not None and after is not node:
-            self.guessed += self.planner.speculate(_recovery_request(after))
 
     def _exploit_window(self, window: int) -> None:
         """Exploitation with up to ``window`` recovery calls under way: a leaf is selected
@@ -666,17 +630,15 @@ class _Run:
         if not jobs or all(kind != "recovery" for kind, _, _ in jobs):
             # nothing will explore this state: take it out of selection
             tree.mark_dead(node)
-        self._solve_jobs(jobs, node)
+        self._solve_jobs(jobs)
 
-    def _solve_jobs(self, jobs: list[tuple[str, StateNode, Request]], node: StateNode) -> None:
-        """Solve one round of calls from ``node`` and integrate their plans in order."""
+    def _solve_jobs(self, jobs: list[tuple[str, StateNode, Request]]) -> None:
+        """Solve one round of calls and integrate their plans in order."""
         first = not self.tree.root.explored
         began, solving = time.perf_counter(), self.planner.solve_time_s
         fallbacks = self.planner.fallbacks
         # each plan is integrated as it comes, while the workers solve the later ones
         plans = self._plan_iter([r for _, _, r in jobs])
-        if any(kind == "recovery" for kind, _, _ in jobs):
-            self._guess_after(node)
         for (kind, start, _), plan in zip(jobs, plans, strict=True):
             self.counts[kind] += 1
             self._integrate(kind, start, plan)

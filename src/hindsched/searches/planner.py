@@ -206,20 +206,6 @@ class Planner:
             self._cut.pop(problem, None)
         return schedule
 
-    def speculate(self, request: Request) -> bool:
-        """Start solving ``request`` on an idle worker of the pool before it is asked for
-        (:meth:`SolvePool.speculate`), under the planner's own time limit (no deadline):
-        if it is asked for later, :meth:`plan_iter` takes that answer, the very one it
-        would have solved. Whether a guess was started (not when the answer is cached)."""
-        if self.pool.workers <= 1:
-            return False
-        problem = determinize(request.state, self.domain, request.failing, request.forbidden)
-        earlier, fresh = self._lookup(problem, self.time_limit_s)
-        if fresh:
-            return False
-        job = (problem, _start(earlier, _hint(request)), self.time_limit_s)
-        return self.pool.speculate(self.solver, job)
-
     def _plan_iter(self, requests: Sequence[Request], limit: float | None) -> Iterator[Plan | None]:
         problems = [determinize(r.state, self.domain, r.failing, r.forbidden) for r in requests]
         jobs: dict[SchedulingProblem, tuple[Schedule | None, Schedule | None]] = {}
@@ -231,7 +217,8 @@ class Planner:
             if fresh:
                 self.hits += 1
                 continue
-            jobs[problem] = (earlier, _start(earlier, _hint(r)))
+            hint = r.warm_start.shifted(-r.state.time) if r.warm_start is not None else None
+            jobs[problem] = (earlier, _start(earlier, hint))
         batch = [(p, hint, limit) for p, (_, hint) in jobs.items()]
         solved = self.pool.solve_iter(self.solver, batch) if batch else iter(())
         return self._collect(requests, problems, jobs, solved, limit)
@@ -315,13 +302,6 @@ class KeptPlanner:
 
     def hold(self, planner: Planner, *key: object) -> None:
         self.planner, self.key = planner, key
-
-
-def _hint(request: Request) -> Schedule | None:
-    """The request's warm start relative to its state's time (the solver's clock)."""
-    if request.warm_start is None:
-        return None
-    return request.warm_start.shifted(-request.state.time)
 
 
 def _start(earlier: Schedule | None, hint: Schedule | None) -> Schedule | None:
