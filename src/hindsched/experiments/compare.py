@@ -14,8 +14,8 @@ two-sided paired t p-value, better / same / worse), the captured share of the ro
 :mod:`hindsched.experiments.room`), the method's own gap to the bound
 ``Σ(method − bound) / Σ method`` over the same runs (what is left for a better search,
 short of clairvoyance), failures per run and the planning time per decision.
-The paired p-value treats every run as an observation; runs of one problem share its
-instance, and a search's early decisions are often the same for all of them, so the
+The paired p-value treats every run as an observation, but the runs of one problem share
+its instance, and a search's early decisions are often the same in all of them; so the
 table also gives the p-value of a t-test over the problems' mean differences (each
 instance one observation): whether the difference holds across instances, not only
 across the scenarios of these ones.
@@ -208,7 +208,7 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         gap = (own - math.fsum(p.bounds[case, i] for i in bounded)) / own
     by_problem: dict[str, list[float]] = {}
     for i, x in zip(seeds, d, strict=True):
-        by_problem.setdefault(str(runs[case, baseline, i]["problem"]), []).append(x)
+        by_problem.setdefault(_group("instance", runs[case, baseline, i]), []).append(x)
     means = [statistics.fmean(v) for v in by_problem.values()]
     instance_p = None  # one problem, or all alike: nothing to generalise from
     if len(means) > 1 and statistics.stdev(means) > 0:
