@@ -121,6 +121,41 @@ def blocked_problems(draw: st.DrawFn, max_tasks: int = 6, max_agents: int = 3):
     return replace(p, blocks=tuple(blocks))
 
 
+@st.composite
+def pinned_blocked_problems(draw: st.DrawFn, max_tasks: int = 6, max_agents: int = 3):
+    """:func:`scheduling_problems` with 1-2 blocks shaped as mitigation's: a task a pinned
+    to agent k, and a new task u after it that k cannot do; k idle from the end of a
+    until u ends (cpsat states these as intervals, the others as disjunctions)."""
+    p = draw(scheduling_problems(max_tasks=max_tasks, max_agents=max(2, max_agents)))
+    m = len(p.agents)
+    modes, precedence, blocks = list(p.modes), list(p.precedence), []
+    released = {(k, r) for k, r in p.releases}
+    for _ in range(draw(st.integers(1, 2))):
+        k = draw(st.integers(0, m - 1))
+        options = [
+            i
+            for i in range(len(p.tasks))
+            if i not in p.running and (k, i) not in released and all(i != a for _, a, _ in blocks)
+        ]
+        if m < 2 or not options:
+            break
+        a = draw(st.sampled_from(options))
+        modes[a] = ((k, draw(st.integers(1, 9))),)
+        others = [kk for kk in range(m) if kk != k]
+        who = draw(st.lists(st.sampled_from(others), min_size=1, max_size=2, unique=True))
+        u = len(modes)
+        modes.append(tuple((kk, draw(st.integers(1, 9))) for kk in sorted(who)))
+        precedence.append((a, u))
+        blocks.append((k, a, u))
+    return replace(
+        p,
+        tasks=tuple(f"t{i}" for i in range(len(modes))),
+        modes=tuple(modes),
+        precedence=tuple(precedence),
+        blocks=tuple(blocks),
+    )
+
+
 def mitigation_problem(assemblies: int = 2, seed: int = 100, failing: int = 2) -> SchedulingProblem:
     """An incapacitated-robot mitigation problem (eq. 13): ``failing`` seeded failable
     attempts fail, so each robot is blocked from the end of its failing attempt until

@@ -26,12 +26,14 @@ from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.solver import Solver
 from hindsched.core.state import SUCCESS, State
 from hindsched.domains.fjs import read_fjs
+from hindsched.solvers.cpsat import _interval_blocks
 from hindsched.solvers.dispatch import dispatch_schedule
 from solvers.cases import (
     blocked_problems,
     htn_problems,
     known_optimum,
     mitigation_problem,
+    pinned_blocked_problems,
     released,
     scheduling_problems,
 )
@@ -367,6 +369,19 @@ def test_random_problems_with_running_tasks_and_releases(problem):
 @settings(max_examples=20, deadline=None)
 @given(blocked_problems(max_tasks=6))
 def test_random_problems_with_blocks(problem):
+    _exact_solvers_agree(problem)
+
+
+@settings(max_examples=20, deadline=None)
+@given(pinned_blocked_problems(max_tasks=6))
+def test_random_problems_with_mitigation_blocks(problem):
+    # the blocks cpsat states as intervals in the agent's no overlap: the exact solvers,
+    # two of which state every block as a disjunction per task, agree on the optimum
+    assert _interval_blocks(problem) == frozenset(range(len(problem.blocks)))
+    _exact_solvers_agree(problem)
+
+
+def _exact_solvers_agree(problem: SchedulingProblem) -> None:
     results = {}
     for name in solver_names():
         result = make(name).solve(problem)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import random
 import time
+from dataclasses import replace
 
 import pytest
 from hypothesis import given, settings
@@ -310,3 +311,47 @@ def test_lns_options_are_validated():
     for bad in ({"lns_probe": 0}, {"lns_probe": 1.5}, {"lns_min_tasks": 0}, {"lns_size": 3}):
         with pytest.raises(ConfigError):
             CpSatSolver(bad)
+
+
+def test_mitigation_blocks_are_intervals_and_proven_within_the_work_limit(monkeypatch):
+    # 56 tasks, two robots each down from the end of its failing attempt until the
+    # human's reset ends: with the blocks as intervals the whole model proves its
+    # schedule optimal within a work limit of 1 (the studies' per call), and the same
+    # model with the blocks as disjunctions finds nothing shorter in that work
+    problem = mitigation_problem(seed=100)
+    assert cpsat._interval_blocks(problem) == frozenset({0, 1})
+    options = {"workers": 1, "time_limit_s": 60, "max_deterministic_time": 1.0, "lns": False}
+    proven = CpSatSolver(options).solve(problem)
+    assert_valid(problem, proven)
+    assert proven.status is Status.OPTIMAL and proven.lower_bound == proven.makespan
+    monkeypatch.setattr(cpsat, "_interval_blocks", lambda p: frozenset())
+    disjunctive = CpSatSolver(options).solve(problem)
+    assert_valid(problem, disjunctive)
+    assert disjunctive.makespan >= proven.makespan
+
+
+def test_blocks_not_shaped_as_mitigation_stay_disjunctions():
+    base = SchedulingProblem(
+        ("R1", "H1"),
+        ("t", "recover", "redo", "x"),
+        (((0, 4),), ((1, 6),), ((0, 4),), ((0, 3), (1, 9))),
+        precedence=((0, 1), (1, 2)),
+    )
+    assert cpsat._interval_blocks(replace(base, blocks=((0, 0, 1),))) == frozenset({0})
+    unpinned = replace(base, modes=(((0, 4), (1, 6)), *base.modes[1:]), blocks=((0, 0, 1),))
+    reset_by_r1 = replace(base, modes=(base.modes[0], ((0, 6), (1, 6)), *base.modes[2:]))
+    not_after = replace(base, precedence=((1, 2),))
+    same_start = replace(  # a second reset after t, by the human only
+        base,
+        modes=(*base.modes[:3], ((1, 9),)),
+        precedence=((0, 1), (1, 2), (0, 3)),
+        blocks=((0, 0, 1), (0, 0, 3)),
+    )
+    assert cpsat._interval_blocks(unpinned) == frozenset()
+    assert cpsat._interval_blocks(replace(reset_by_r1, blocks=((0, 0, 1),))) == frozenset()
+    assert cpsat._interval_blocks(replace(not_after, blocks=((0, 0, 1),))) == frozenset()
+    assert cpsat._interval_blocks(same_start) == frozenset({0})
+    for problem in (unpinned, same_start):
+        result = CpSatSolver({"workers": 1}).solve(problem)
+        assert_valid(problem, result)
+        assert result.status is Status.OPTIMAL

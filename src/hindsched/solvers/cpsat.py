@@ -375,6 +375,38 @@ def _set_parameter(params: Any, key: str, value: Any) -> None:
         raise ConfigError(f"solver cpsat: parameter {key}: {err}") from None
 
 
+def _interval_blocks(problem: SchedulingProblem) -> frozenset[int]:
+    """The blocks (k, a, u) that are an interval ``[end a, end u)`` on agent k, as a
+    mitigation problem's are: a is pinned to k and precedes u, u is never on k and
+    takes time, no two of them on k start at the end of the same task, and every
+    task k may do takes time. There, every task on k other than a and u avoids the
+    interval exactly when it ends by the end of a or starts once u has ended (the
+    checker's reading), and in every valid schedule the intervals of agent k overlap
+    neither each other, its release interval nor a itself."""
+    if not problem.blocks:
+        return frozenset()
+    precedence = set(problem.precedence)
+    positive = {
+        k
+        for k in range(len(problem.agents))
+        if all(d > 0 for m in problem.modes for kk, d in m if kk == k)
+    }
+    chosen: set[int] = set()
+    seen: set[tuple[int, int]] = set()
+    for b, (k, a, u) in enumerate(problem.blocks):
+        pinned = len(problem.modes[a]) == 1 and problem.modes[a][0][0] == k
+        if (
+            pinned
+            and k in positive
+            and (a, u) in precedence
+            and all(kk != k and d > 0 for kk, d in problem.modes[u])
+            and (k, a) not in seen
+        ):
+            chosen.add(b)
+            seen.add((k, a))
+    return frozenset(chosen)
+
+
 class _Model:
     """The CP-SAT variables and constraints of one problem, one constraint family per method."""
 
@@ -449,9 +481,19 @@ class _Model:
     def _blocks(self) -> None:
         """Block (k, a, u): a task on agent k (other than a and u) ends by the end of a
         or starts once u has ended, as the checker reads it (whatever the order of a
-        and u)."""
+        and u). A mitigation block (:func:`_interval_blocks`) is one interval from the
+        end of a to the end of u in agent k's no overlap, which admits the same
+        schedules; any other, one disjunction per task that may take agent k (proofs
+        of optimality took the work limit and more on 54-56-task mitigation problems
+        with them, which the interval proves in a tenth of it)."""
         m = self.model
+        as_interval = _interval_blocks(self.p)
         for b, (k, a, u) in enumerate(self.p.blocks):
+            if b in as_interval:
+                size = m.new_int_var(0, self.horizon, f"bs{b}")
+                down = m.new_interval_var(self.end[a], size, self.end[u], f"b{b}")
+                self.per_agent[k].append(down)
+                continue
             for i, lits in enumerate(self.chosen):
                 if i in (a, u) or k not in lits:
                     continue
