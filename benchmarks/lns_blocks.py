@@ -6,8 +6,10 @@ left them to the whole model. For seeded incapacitated-robot instances and seede
 failing attempts, this solves each mitigation problem and its prevention problem
 (eq. 14: the same attempts forbidden) with cpsat as the studies call it (one
 worker, a work limit) with the LNS on and off, and writes one JSON line per solve:
-makespan, bound, CPU and wall time, every schedule checked. A benchmark: numbers
-are printed, never asserted. CPU time is the process's (the machine may be shared).
+makespan, bound, CPU and wall time, every schedule checked. ``--intervals off``
+(or ``both``) states the blocks as one disjunction per task, as cpsat did before
+they became intervals (``block_intervals``). A benchmark: numbers are printed,
+never asserted. CPU time is the process's (the machine may be shared).
 
     python benchmarks/lns_blocks.py --assemblies 2 4 --instances 3 --work 1.0 \\
         --output docs/data/scale/lns-blocks.jsonl
@@ -30,6 +32,8 @@ from hindsched.core.scheduling import SchedulingProblem, determinize
 from hindsched.core.state import State
 from hindsched.solvers.cpsat import CpSatSolver
 
+INTERVALS = {"on": (True,), "off": (False,), "both": (False, True)}
+
 
 def problems(assemblies: int, seed: int, failing: int) -> dict[str, SchedulingProblem]:
     """The mitigation and prevention problems of one instance and seeded failures."""
@@ -44,9 +48,15 @@ def problems(assemblies: int, seed: int, failing: int) -> dict[str, SchedulingPr
     }
 
 
-def solve(problem: SchedulingProblem, lns: bool, work: float) -> dict:
+def solve(problem: SchedulingProblem, lns: bool, work: float, intervals: bool = True) -> dict:
     solver = CpSatSolver(
-        {"workers": 1, "time_limit_s": 600, "max_deterministic_time": work, "lns": lns}
+        {
+            "workers": 1,
+            "time_limit_s": 600,
+            "max_deterministic_time": work,
+            "lns": lns,
+            "block_intervals": intervals,
+        }
     )
     cpu, wall = time.process_time(), time.perf_counter()
     result = solver.solve(problem)
@@ -70,35 +80,40 @@ def measure(args: argparse.Namespace) -> None:
             for seed in range(args.seed, args.seed + args.instances):
                 for kind, problem in problems(assemblies, seed, args.failing).items():
                     for work in args.work:
-                        for lns in (False, True):
-                            row = {
-                                "assemblies": assemblies,
-                                "seed": seed,
-                                "kind": kind,
-                                "tasks": len(problem.tasks),
-                                "blocks": len(problem.blocks),
-                                "work": work,
-                                "lns": lns,
-                                **solve(problem, lns, work),
-                            }
-                            out.write(json.dumps(row) + "\n")
-                            out.flush()
-                            print(json.dumps(row), flush=True)
+                        for intervals in INTERVALS[args.intervals]:
+                            for lns in (False, True):
+                                row = {
+                                    "assemblies": assemblies,
+                                    "seed": seed,
+                                    "kind": kind,
+                                    "tasks": len(problem.tasks),
+                                    "blocks": len(problem.blocks),
+                                    "work": work,
+                                    "lns": lns,
+                                    "block_intervals": intervals,
+                                    **solve(problem, lns, work, intervals),
+                                }
+                                out.write(json.dumps(row) + "\n")
+                                out.flush()
+                                print(json.dumps(row), flush=True)
 
 
 def report(path: str) -> None:
     rows = [json.loads(x) for x in Path(path).read_text(encoding="utf-8").splitlines() if x]
-    groups = sorted({(r["kind"], r["tasks"], r["work"]) for r in rows})
+    for r in rows:
+        r.setdefault("block_intervals", False)  # rows written before the option
+    groups = sorted({(r["kind"], r["tasks"], r["work"], r["block_intervals"]) for r in rows})
     print(
-        "| problem | tasks | work | n | makespan whole | makespan LNS | LNS better/same/worse "
-        "| CPU s whole | CPU s LNS |"
+        "| problem | tasks | work | blocks as | n | makespan whole | makespan LNS "
+        "| LNS better/same/worse | proven whole / LNS | CPU s whole | CPU s LNS |"
     )
-    print("|---|---:|---:|---:|---:|---:|---|---:|---:|")
-    for kind, tasks, work in groups:
+    print("|---|---:|---:|---|---:|---:|---:|---|---|---:|---:|")
+    for group in groups:
+        kind, tasks, work, intervals = group
         pairs = {}
         for r in rows:
-            if (r["kind"], r["tasks"], r["work"]) == (kind, tasks, work):
-                pairs.setdefault(r["seed"], {})[r["lns"]] = r
+            if (r["kind"], r["tasks"], r["work"], r["block_intervals"]) == group:
+                pairs.setdefault((r["assemblies"], r["seed"]), {})[r["lns"]] = r
         both = [p for p in pairs.values() if len(p) == 2]
         if not both:
             continue
@@ -108,9 +123,12 @@ def report(path: str) -> None:
         worse = sum(b > a for a, b in zip(whole, lns, strict=True))
         cpu_w = statistics.fmean(p[False]["cpu_s"] for p in both)
         cpu_l = statistics.fmean(p[True]["cpu_s"] for p in both)
+        proven = [sum(p[x]["status"] == "optimal" for p in both) for x in (False, True)]
+        shape = "intervals" if intervals else "disjunctions"
         print(
-            f"| {kind} | {tasks} | {work} | {len(both)} | {statistics.fmean(whole):.1f} | "
-            f"{statistics.fmean(lns):.1f} | {better}/{len(both) - better - worse}/{worse} | "
+            f"| {kind} | {tasks} | {work} | {shape} | {len(both)} | "
+            f"{statistics.fmean(whole):.1f} | {statistics.fmean(lns):.1f} | "
+            f"{better}/{len(both) - better - worse}/{worse} | {proven[0]} / {proven[1]} | "
             f"{cpu_w:.1f} | {cpu_l:.1f} |"
         )
 
@@ -122,6 +140,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=100)
     parser.add_argument("--failing", type=int, default=2)
     parser.add_argument("--work", type=float, nargs="+", default=[1.0])
+    parser.add_argument("--intervals", choices=sorted(INTERVALS), default="on")
     parser.add_argument("--output")
     parser.add_argument("--report")
     args = parser.parse_args()

@@ -313,7 +313,7 @@ def test_lns_options_are_validated():
             CpSatSolver(bad)
 
 
-def test_mitigation_blocks_are_intervals_and_proven_within_the_work_limit(monkeypatch):
+def test_mitigation_blocks_are_intervals_and_proven_within_the_work_limit():
     # 56 tasks, two robots each down from the end of its failing attempt until the
     # human's reset ends: with the blocks as intervals the whole model proves its
     # schedule optimal within a work limit of 1 (the studies' per call), and the same
@@ -324,8 +324,7 @@ def test_mitigation_blocks_are_intervals_and_proven_within_the_work_limit(monkey
     proven = CpSatSolver(options).solve(problem)
     assert_valid(problem, proven)
     assert proven.status is Status.OPTIMAL and proven.lower_bound == proven.makespan
-    monkeypatch.setattr(cpsat, "_interval_blocks", lambda p: frozenset())
-    disjunctive = CpSatSolver(options).solve(problem)
+    disjunctive = CpSatSolver({**options, "block_intervals": False}).solve(problem)
     assert_valid(problem, disjunctive)
     assert disjunctive.makespan >= proven.makespan
 

@@ -5,7 +5,8 @@ chosen per task (eq. 9), no overlap per agent (eq. 8), HTN precedence (eq. 6),
 running tasks fixed at 0 on their agent (eq. 10), makespan minimised (eqs. 3, 7).
 Strengthened beyond the paper with variable domains cut to a dispatching-rule
 horizon, a lower bound on the makespan, a redundant cumulative over all tasks,
-and a first solution as hint.
+a first solution as hint, and a mitigation problem's blocks (a robot down from
+the end of its failing attempt until its reset ends) as intervals.
 
 On a problem of at least ``lns_min_tasks`` tasks that the whole model does not
 solve within its probe (a share of the limits), the best schedule is improved by
@@ -59,6 +60,11 @@ class CpSatOptions(SolverOptions):
         default=None, gt=0, description="work limit; with 1 worker, same answer every time"
     )
     redundant: bool = Field(default=True, description="add the redundant cumulative")
+    block_intervals: bool = Field(
+        default=True,
+        description="state a mitigation block as one interval in its agent's no overlap "
+        "(false: one disjunction per task that may take the agent)",
+    )
     hint: bool = Field(
         default=True, description="hint a dispatching-rule schedule if no warm start"
     )
@@ -151,7 +157,7 @@ class CpSatSolver(Solver):
         starts = [s for s in (initial, warm_start if complete else None) if s is not None]
         starts = [s for s in starts if s.has_solution and s.makespan is not None]
         horizon = min([problem.horizon()] + [s.makespan or 0 for s in starts])
-        model = _Model(problem, horizon, self.options.redundant)
+        model = _Model(problem, horizon, self.options.redundant, self.options.block_intervals)
         if hint is not None:
             model.hint(hint, with_makespan=hint is initial or complete)
         return model, starts
@@ -292,7 +298,8 @@ class _WholeModelRun(cp_model.CpSolverSolutionCallback):
         super().__init__()
         self.pool = pool
         best = pool.incumbent
-        self.m = _Model(problem, best.makespan, owner.options.redundant)
+        opts = owner.options
+        self.m = _Model(problem, best.makespan, opts.redundant, opts.block_intervals)
         self.m.hint(Schedule.from_assignments(Status.FEASIBLE, best.assignments(problem)), True)
         self.m.model.add(self.m.makespan >= pool.lower_bound)
         self.solver = owner._cp_solver(max(0.01, deadline - time.perf_counter()), work)
@@ -410,7 +417,9 @@ def _interval_blocks(problem: SchedulingProblem) -> frozenset[int]:
 class _Model:
     """The CP-SAT variables and constraints of one problem, one constraint family per method."""
 
-    def __init__(self, problem: SchedulingProblem, horizon: int, redundant: bool) -> None:
+    def __init__(
+        self, problem: SchedulingProblem, horizon: int, redundant: bool, intervals: bool = True
+    ) -> None:
         self.p = problem
         self.model = cp_model.CpModel()
         self.horizon = horizon
@@ -424,7 +433,7 @@ class _Model:
         self._select_one_agent()
         self._precedence()
         self._releases()
-        self._blocks()
+        self._blocks(intervals)
         self._no_overlap()
         self._makespan()
         if redundant:
@@ -478,7 +487,7 @@ class _Model:
                 self.model.add_max_equality(until, ends)
             self.per_agent[k].append(self.model.new_interval_var(0, until, until, f"r{k}"))
 
-    def _blocks(self) -> None:
+    def _blocks(self, intervals: bool) -> None:
         """Block (k, a, u): a task on agent k (other than a and u) ends by the end of a
         or starts once u has ended, as the checker reads it (whatever the order of a
         and u). A mitigation block (:func:`_interval_blocks`) is one interval from the
@@ -487,7 +496,7 @@ class _Model:
         of optimality took the work limit and more on 54-56-task mitigation problems
         with them, which the interval proves in a tenth of it)."""
         m = self.model
-        as_interval = _interval_blocks(self.p)
+        as_interval = _interval_blocks(self.p) if intervals else frozenset()
         for b, (k, a, u) in enumerate(self.p.blocks):
             if b in as_interval:
                 size = m.new_int_var(0, self.horizon, f"bs{b}")
