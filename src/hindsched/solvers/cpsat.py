@@ -492,9 +492,9 @@ class _Model:
         or starts once u has ended, as the checker reads it (whatever the order of a
         and u). A mitigation block (:func:`_interval_blocks`) is one interval from the
         end of a to the end of u in agent k's no overlap, which admits the same
-        schedules; any other, one disjunction per task that may take agent k (proofs
-        of optimality took the work limit and more on 54-56-task mitigation problems
-        with them, which the interval proves in a tenth of it)."""
+        schedules; any other, one disjunction per task that may take agent k (with
+        those, 54-56-task mitigation problems took 8 times as long and three of 12
+        went unproven within the studies' work limit, docs/solvers.md)."""
         m = self.model
         as_interval = _interval_blocks(self.p) if intervals else frozenset()
         for b, (k, a, u) in enumerate(self.p.blocks):
