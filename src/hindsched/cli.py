@@ -280,13 +280,14 @@ def cmd_assess(args: argparse.Namespace) -> int:
 def cmd_compare(args: argparse.Namespace) -> int:
     from hindsched.experiments.compare import as_json, compare, markdown, pool
 
-    picked: dict[Path, list[str]] = {}
+    picked: dict[Path, dict[str, str]] = {}
     for text in args.pick:
         where, sep, names = text.rpartition(":")
-        methods = [m for m in names.split(",") if m]
-        if not sep or not where or not methods:
-            raise InputError(f"--pick {text}: expected DIR:METHOD[,METHOD...]")
-        picked.setdefault(Path(where), []).extend(methods)
+        methods = [m.partition("=") for m in names.split(",") if m]
+        bad = any(not name or (eq and not label) for name, eq, label in methods)
+        if not sep or not where or not methods or bad:
+            raise InputError(f"--pick {text}: expected DIR:METHOD[=LABEL][,METHOD...]")
+        picked.setdefault(Path(where), {}).update({m: label or m for m, _, label in methods})
     if not args.dirs and not picked:
         raise InputError("compare: give at least one DIR (or --pick DIR:METHODS)")
     dirs = [*args.dirs, *(d for d in picked if d not in args.dirs)]
@@ -438,7 +439,8 @@ def build_parser() -> argparse.ArgumentParser:
         default=[],
         metavar="DIR:METHODS",
         help="also pool DIR, but only the runs of these methods (comma-separated; "
-        "repeatable), e.g. when another experiment used a method's label for other options",
+        "repeatable), e.g. when another experiment used a method's label for other options; "
+        "METHOD=LABEL pools them under LABEL (e.g. ho=ho-old: an older commit's runs)",
     )
     p.add_argument("--baseline", default="reactive", help="the method compared with (reactive)")
     p.add_argument(

@@ -184,6 +184,26 @@ def test_pick_pools_some_methods_of_a_directory_that_reused_a_label(chunks, tmp_
     assert "at least one DIR" in capsys.readouterr().err
 
 
+def test_pick_with_a_label_pairs_an_older_commits_runs_with_todays(chunks, tmp_path, capsys):
+    """ho=ho-old: the same label from other code, pooled under another one and paired
+    with today's ho on the same scenarios (seed by seed, whatever the run index)."""
+    older = [_run("ho", 0, 95), _run("ho", 1, 125), _run("ho", 3, 110)]
+    d = _write(tmp_path / "older", "runs.jsonl", [{**r, "run": 9} for r in older])
+    rows = compare(pool([*chunks, d], methods={d: {"ho": "ho-old"}}), baseline="ho")
+    # ho - ho-old on seeds 0, 1, 3: (90 - 95, 125 - 125, 120 - 110); reactive on all four
+    old = next(r for r in rows if r.method == "ho-old")
+    assert (old.runs, old.diff_mean) == (3, pytest.approx((-5 + 0 + 10) / 3))
+    assert {r.method for r in rows} == {"ho-old", "reactive"}
+    assert main(["compare", *map(str, chunks), "--pick", f"{d}:ho=ho-old", "--baseline", "ho"]) == 0
+    assert "| c | ho-old | 3 |" in capsys.readouterr().out
+    with pytest.raises(
+        InputError, match="reactive seed 0: makespans differ"
+    ):  # a label still pairs
+        pool([*chunks, d], methods={d: {"ho": "reactive"}})
+    assert main(["compare", *map(str, chunks), "--pick", f"{d}:ho="]) == 2
+    assert "expected DIR:METHOD[=LABEL]" in capsys.readouterr().err
+
+
 def test_runs_of_another_problem_under_a_seed_are_refused(chunks, tmp_path):
     shifted = _write(tmp_path / "s", "runs.jsonl", [_run("mcts", 2, 99, problem="p1")])
     with pytest.raises(InputError, match="seed 2: runs or bounds of p1 and of p0"):

@@ -114,17 +114,22 @@ _NUMBERS = ("seed", "makespan", "n_failures", "planning_time_median_s", "plannin
 def pool(
     directories: Iterable[Path],
     unproven: Unproven = "skip",
-    methods: Mapping[Path, Collection[str]] | None = None,
+    methods: Mapping[Path, Collection[str] | Mapping[str, str]] | None = None,
 ) -> Pool:
     """The runs and bounds of the directories, checked to pair (see the module docstring).
 
     Bounds not proven optimal are left out (``skip``), or count at their proven lower
     bound (``lower``: the largest room) or at their best schedule (``best``: the smallest).
     A directory in ``methods`` gives the runs of those methods only (another experiment
-    may have used a method's label for other options).
+    may have used a method's label for other options); given as a mapping, each method's
+    runs are pooled under its label there (e.g. ``{"ho": "ho-old"}``: the same search
+    from an older commit, paired with today's on the same scenarios).
     """
     out = Pool()
-    picked = {Path(k): set(v) for k, v in (methods or {}).items()}
+    picked = {
+        Path(k): dict(v) if isinstance(v, Mapping) else {m: m for m in v}
+        for k, v in (methods or {}).items()
+    }
     for d in directories:
         d = Path(d)
         only = picked.get(d)
@@ -136,8 +141,11 @@ def pool(
         for r in _records(rp) if rp else []:
             if isinstance(r, dict) and r.get("kind") == "bound":
                 continue
-            if only is not None and isinstance(r, dict) and r.get("method") not in only:
-                continue
+            if only is not None and isinstance(r, dict):
+                label = only.get(m) if isinstance(m := r.get("method"), str) else None
+                if label is None:
+                    continue
+                r = {**r, "method": label}
             for k in _NUMBERS:
                 _field(rp, r, k, number=True)
             key = (str(_field(rp, r, "case")), str(_field(rp, r, "method")), int(r["seed"]))
