@@ -6,6 +6,7 @@ import pytest
 
 from hindsched.core.domain import Domain, Scenario
 from hindsched.core.dynamics import make_action
+from hindsched.core.errors import ProblemError
 from hindsched.core.model import Task
 from hindsched.core.plugins import registry
 from hindsched.core.scheduling import determinize
@@ -35,6 +36,7 @@ SEARCH_OPTIONS = {
     "regret": {"scenarios": 6},
     "prevent-all": {},
     "static-hedge": {"training_scenarios": 4},
+    "exact": {},
 }
 
 
@@ -136,6 +138,10 @@ def test_searches_only_propose_valid_actions(name, case):
         if case == "stall"
         else (mitigation_problem(0.4), Fixable())
     )
+    if name == "exact" and case == "stall":  # a redo can fail again: an infinite MMDP
+        with pytest.raises(ProblemError, match="infinite"):
+            simulate(problem, domain, search(name), solver(), Scenario(0))
+        return
     for seed in range(3):
         result = simulate(problem, domain, search(name), solver(), Scenario(seed))
         assert result.decisions >= 1

@@ -88,7 +88,8 @@ def mitigation_problem(p: float = 0.3) -> Problem:
 def prevention_problem(p: float = 0.3) -> Problem:
     """X is as fast on R1 (fails with probability p) as on R2 (never fails); Z is faster on
     R2. Optimistic: X on R1, Z on R2 (10). Safe: X on R2, Z on R1 (11). If X fails on R1
-    (halfway, then 8 of recovery and a redo), the best finish is 20: expected 10 + 10p."""
+    (halfway at 5, then 8 of recovery and the redo from 13), the best finish is 23: expected
+    10 + 13p."""
     agents = (Agent("R1"), Agent("R2"), Agent("H1", "human"))
     tasks = (
         Task("X", {"R1": 10, "R2": 10}, failure={"R1": p}),

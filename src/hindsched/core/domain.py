@@ -130,6 +130,10 @@ class Domain:
 
     name: ClassVar[str] = "static"
     Options: ClassVar[type[PluginOptions]] = PluginOptions
+    done_agents_matter: ClassVar[bool] = True
+    """Whether a state's future may depend on which agent did a done task (the exact
+    search's future key, :mod:`hindsched.searches.exact`); a domain whose outcomes and
+    contingencies read only the problem and the running tasks says False."""
 
     def __init__(self, options: PluginOptions | Mapping[str, Any] | None = None) -> None:
         self.options = coerce_options(self.Options, options, f"domain {self.name}")

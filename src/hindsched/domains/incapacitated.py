@@ -163,6 +163,7 @@ class IncapacitatedDomain(AssemblyDomain):
 
     name: ClassVar[str] = "incapacitated"
     Options: ClassVar[type[PluginOptions]] = IncapacitatedOptions
+    done_agents_matter: ClassVar[bool] = False  # F puts the failed robot into the problem
     options: IncapacitatedOptions
 
     # -- instances ----------------------------------------------------------------------------

@@ -10,7 +10,8 @@ from hindsched.core.hookspecs import hookimpl
 
 @hookimpl
 def register_searches(register: Callable[[type[Any]], None]) -> None:
-    """reactive, ho, lookahead, mcts, expectation, consensus, regret, prevent-all, static-hedge."""
+    """reactive, ho, lookahead, mcts, expectation, consensus, regret, prevent-all, static-hedge,
+    exact."""
     from hindsched.searches.ho import HindsightOptimization
     from hindsched.searches.lookahead import Lookahead
     from hindsched.searches.mcts import MCTS
@@ -30,3 +31,8 @@ def register_searches(register: Callable[[type[Any]], None]) -> None:
     register(Regret)
     register(PreventAll)
     register(StaticHedge)
+
+    # the optimal policy on small cells: the policy bound of room accounting
+    from hindsched.searches.exact import Exact
+
+    register(Exact)
