@@ -251,6 +251,7 @@ def cmd_assess(args: argparse.Namespace) -> int:
         args.workers,
         args.quiet,
         work,
+        args.exact,
     )
     r = found.report
     lo, hi = r["room_ci95"]
@@ -262,6 +263,14 @@ def cmd_assess(args: argparse.Namespace) -> int:
         f"  room above reactive  {r['room']:.1%} (95% interval {lo:.1%} to {hi:.1%}): the most "
         f"any policy could gain over reactive replanning"
     )
+    if "exact" in r:
+        e = r["exact"]
+        share = "n/a" if e["captures"] is None else f"{e['captures']:.0%}"
+        print(
+            f"  optimal policy       {e['mean']:.1f} ± {e['stderr']:.1f} (expected "
+            f"{e['expected']:.1f}, exact): captures {share} of the room, the most any policy "
+            f"can without knowing the draws"
+        )
     if r["avoid"]:
         print("  attempts the clairvoyant avoids most often (where prevention would pay):")
         for a in r["avoid"][:10]:
@@ -420,6 +429,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=_count, default=2, help="worker processes (2)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.add_argument("--output", help="write the assessment as JSON here")
+    p.add_argument(
+        "--exact",
+        action="store_true",
+        help="run the optimal policy too (the exact search; small cells, redos that cannot "
+        "fail): how much of the room any policy can capture",
+    )
     p.add_argument(
         "--work",
         help="keep finished runs and bounds here, so that rerunning an interrupted assessment "

@@ -14,12 +14,15 @@ import pytest
 from hindsched.core.domain import Domain, Scenario
 from hindsched.core.problem_file import write_problem
 from hindsched.core.simulator import check_execution, simulate
+from hindsched.core.state import State
 from hindsched.domains.incapacitated import IncapacitatedDomain
 from hindsched.experiments.assess import DEFAULT_SOLVER, assess
 from hindsched.experiments.clairvoyant import clairvoyant_bound
 from hindsched.instances import load_instance
+from hindsched.searches.exact import Exact
 from hindsched.searches.reactive import Reactive
 from hindsched.solvers.cpsat import CpSatSolver
+from searches.exact import Expectimax
 
 from conftest import interrupt_when
 
@@ -232,3 +235,55 @@ def test_the_work_of_another_assessment_is_refused_not_mixed(tmp_path, change):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "another assessment" in lines[0] and str(work) in lines[0]
     assert not out.exists() and work.read_text() == before
+
+
+# -- the attainable room (--exact) ------------------------------------------------------
+SMALL_CELL = {
+    "name": "incapacitated",
+    "regime": "paper",
+    "seed": 101,
+    "subassemblies": 2,
+    "subassembly_tasks": 2,
+    "external_tasks": 1,
+    "robots": 2,
+    "human_only": 1,
+    "failable": 2,
+    "redo_can_fail": False,
+    "failure_range": [0.3, 0.5],
+}
+
+
+def test_exact_reports_the_optimal_policy_on_the_same_scenarios(tmp_path):
+    config = tmp_path / "small.yaml"
+    config.write_text(f"domain: {json.dumps(SMALL_CELL)}\n")
+    out = tmp_path / "small.json"
+    proc = run(config, "--scenarios", 5, "--exact", "--output", out)
+    assert proc.returncode == 0, proc.stderr
+    r = json.loads(out.read_text())
+    e = r["exact"]
+    assert "optimal policy" in proc.stdout
+    # the independent routes: the tests' expectimax for the expectation, and each
+    # scenario simulated here for the mean and the share
+    options = {k: v for k, v in SMALL_CELL.items() if k != "name"}
+    domain = IncapacitatedDomain(options)
+    problem = domain.generate()
+    assert e["expected"] == pytest.approx(Expectimax(domain).value(State.initial(problem)), 1e-3)
+    made = []
+    for seed in range(5):
+        result = simulate(problem, domain, Exact(), None, Scenario(seed))
+        assert check_execution(result) == []
+        made.append(result.makespan)
+    assert e["mean"] == pytest.approx(statistics.fmean(made), abs=1e-3)
+    gain = r["reactive"]["mean"] - e["mean"]
+    room = r["reactive"]["mean"] - r["bound"]["mean"]
+    assert room > 0  # the test means something
+    assert e["captures"] == pytest.approx(gain / room, abs=1e-3)
+    assert r["bound"]["mean"] <= e["mean"]  # no policy beats knowing the draws
+
+
+def test_exact_on_a_cell_it_cannot_solve_is_one_line_exit_2_and_nothing_written(tmp_path):
+    out = tmp_path / "out.json"
+    proc = run(CELL, "--scenarios", 2, "--exact", "--output", out)  # redos can fail again
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "infinite" in proc.stderr
+    assert not out.exists() and not list(tmp_path.glob("*.work.jsonl"))

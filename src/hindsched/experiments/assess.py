@@ -10,6 +10,13 @@ differences). The failable ``(task, agent)`` attempts that the clairvoyant
 solutions avoid most often (handing the task to another agent, eq. 14) are where
 prevention would pay.
 
+**The attainable room** (``exact``): on a cell small enough for the ``exact`` search
+(:mod:`hindsched.searches.exact`, about 15 tasks, a finite MMDP), the optimal policy is
+run on the same scenarios too. Its share of the room, ``sum(reactive - exact) /
+sum(reactive - bound)``, is the most any policy that does not know the draws can capture
+there; the rest of the room is the price of not knowing them. Its expected makespan is
+exact (no sampling), and is reported beside the scenarios' mean.
+
 Runs and bounds go through the experiment executors (worker processes) and are
 pure functions of their specs (CP-SAT on one worker with a deterministic work
 limit), so the same input, N and seed give the same report.
@@ -39,11 +46,13 @@ from typing import IO, Any
 
 from hindsched.core.config import PluginSpec, SearchSpec, read_yaml
 from hindsched.core.errors import ConfigError, HindschedError, InputError
+from hindsched.core.plugins import get_plugin
+from hindsched.core.state import State
 from hindsched.experiments import executors
 from hindsched.experiments.config import CaseConfig, ExperimentConfig, resolve_experiment
 from hindsched.experiments.progress import Progress
 from hindsched.experiments.room import OK, bound_specs, perform
-from hindsched.experiments.specs import expand
+from hindsched.experiments.specs import RunSpec, expand, instance
 from hindsched.experiments.store import repaired_runs
 
 __all__ = [
@@ -67,11 +76,12 @@ def assessment_config(
     seed: int,
     time_limit_s: float,
     domain: str | None = None,
+    exact: bool = False,
 ) -> ExperimentConfig:
     """The one-case experiment of an assessment: ``path`` is a run config (its ``domain``
     and/or ``problem`` and ``solver``; its searches are not used) or a problem file,
     run under the domain named ``domain`` (default: the generic one, a failed task is
-    done again)."""
+    done again); with ``exact``, the optimal policy runs beside reactive replanning."""
     raw = None if path.suffix.lower() == ".fjs" else read_yaml(path)
     if raw is not None and not isinstance(raw, Mapping):
         raise InputError(f"{path}: neither a run configuration nor a problem file")
@@ -99,7 +109,7 @@ def assessment_config(
         name=f"assess-{path.stem}",
         cases=[case],
         solver=_reproducible(solver),
-        searches=[SearchSpec(name="reactive")],
+        searches=[SearchSpec(name="reactive"), *([SearchSpec(name="exact")] if exact else [])],
         runs=scenarios,
         seed=seed,
         bound=True,
@@ -137,25 +147,29 @@ def assess(
     workers: int = 2,
     quiet: bool = False,
     work: str | Path | None = None,
+    exact: bool = False,
 ) -> Assessment:
     """The assessment of a cell (see the module docstring); ``work``: the file that keeps
-    finished runs and bounds, so that rerunning an interrupted assessment continues it."""
+    finished runs and bounds, so that rerunning an interrupted assessment continues it;
+    ``exact``: the attainable room too."""
     path = Path(path)
-    config = assessment_config(path, scenarios, seed, time_limit_s, domain)
+    config = assessment_config(path, scenarios, seed, time_limit_s, domain, exact)
     try:
         exp = resolve_experiment(config, path)
     except HindschedError as err:
         raise ConfigError(_first_line(err)) from None
     runs = expand(exp)
+    if exact:
+        _check_exact(runs)
     bounds = bound_specs(exp, runs)
     header = {"assess": exp.hash, "scenarios": scenarios, "seed": seed}
     header["time_limit_s"] = time_limit_s
     store = None if work is None else WorkFile(Path(work), header)
     try:
         kept = [] if store is None else list(store.rows)
-        have_runs = {r["run"] for r in kept if r.get("kind") != "bound"}
+        have_runs = {(r["method"], r["run"]) for r in kept if r.get("kind") != "bound"}
         have_bounds = {r["identity"] for r in kept if r.get("kind") == "bound"}
-        jobs: list[Any] = [s for s in runs if s.run not in have_runs]
+        jobs: list[Any] = [s for s in runs if (s.method, s.run) not in have_runs]
         jobs += [b for b in bounds if b.identity not in have_bounds]
         total = len(runs) + len(bounds)
         if kept and not quiet:
@@ -176,28 +190,64 @@ def assess(
     return _assessment(path, scenarios, time_limit_s, kept)
 
 
+def _check_exact(runs: list[RunSpec]) -> None:
+    """Solve the cell's MMDP once before anything runs or is written: a cell the exact
+    search refuses (too large, or infinite) is a one-line error, not a half-done work file."""
+    first = next(s for s in runs if s.method == "exact")
+    domain, problem = instance(first)
+    search = get_plugin("search", "exact")(json.loads(first.search[1]))
+    search.decide(State.initial(problem), domain, None)
+
+
 def _line(row: dict[str, Any]) -> str:
     if row.get("kind") == "bound":
         return f"scenario {row['run']}: bound {row['bound'] or 'over the time limit'}"
-    return f"scenario {row['run']}: reactive {row['makespan']}"
+    return f"scenario {row['run']}: {row['method']} {row['makespan']}"
 
 
 def _assessment(
     path: Path, scenarios: int, time_limit_s: float, rows: list[dict[str, Any]]
 ) -> Assessment:
     reactive: dict[int, float] = {}
+    optimal: dict[int, dict[str, Any]] = {}
     solved: dict[int, dict[str, Any]] = {}
     late = 0
     for row in sorted(rows, key=lambda r: (r.get("kind") == "bound", r["run"])):
         if row.get("kind") != "bound":
-            reactive[row["run"]] = float(row["makespan"])
+            if row["method"] == "exact":
+                optimal[row["run"]] = row
+            else:
+                reactive[row["run"]] = float(row["makespan"])
         elif row["status"] == OK:
             solved[row["run"]] = row
         else:
             late += 1
     if not solved:
         raise HindschedError(f"{path}: every bound exceeded the time limit of {time_limit_s:g} s")
-    return Assessment(_report(scenarios, reactive, solved), late)
+    report = _report(scenarios, reactive, solved)
+    if optimal:
+        report["exact"] = _attainable(reactive, optimal, solved)
+    return Assessment(report, late)
+
+
+def _attainable(
+    reactive: dict[int, float],
+    optimal: dict[int, dict[str, Any]],
+    solved: dict[int, dict[str, Any]],
+) -> dict[str, Any]:
+    """The optimal policy's makespans, its exact expectation, and its share of the room
+    over the scenarios with a bound (± the paired standard error of reactive - exact)."""
+    runs = sorted(solved)
+    gains = [reactive[r] - optimal[r]["makespan"] for r in runs]
+    room = math.fsum(reactive[r] - solved[r]["bound"] for r in runs)
+    gain = _mean_se(gains)
+    expected = {round(float(row["expected_makespan"]), 3) for row in optimal.values()}
+    return {
+        **_mean_se([float(optimal[r]["makespan"]) for r in sorted(optimal)]),
+        "expected": min(expected),  # one value: the root's, the same in every run
+        "gain": gain,
+        "captures": round(math.fsum(gains) / room, 4) if room > 0 else None,
+    }
 
 
 def work_path(output: str | Path) -> Path:

@@ -192,4 +192,13 @@ def record(spec: RunSpec, domain: Domain, problem: Problem, result: RunResult) -
         "merged": sum(int(s.get("merged", 0)) for s in result.stats),
         "trajectories": sum(int(s.get("trajectories", 0)) for s in result.stats),
         "schedule": [[e.task, e.agent, e.start, e.end, e.outcome, e.kind] for e in result.schedule],
+        **_expected(result),
     }
+
+
+def _expected(result: RunResult) -> dict[str, float]:
+    """The expected makespan a search computed exactly at the start (the ``exact`` search's
+    first decision), where it did: other searches' records do not have the key."""
+    first = result.stats[0] if result.stats else {}
+    value = first.get("expected_makespan")
+    return {} if value is None else {"expected_makespan": round(float(value), 4)}
