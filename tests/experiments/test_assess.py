@@ -22,7 +22,7 @@ from hindsched.instances import load_instance
 from hindsched.searches.exact import Exact
 from hindsched.searches.reactive import Reactive
 from hindsched.solvers.cpsat import CpSatSolver
-from searches.exact import Expectimax
+from searches.exact import SMALL_CELL, Expectimax
 
 from conftest import interrupt_when
 
@@ -238,24 +238,12 @@ def test_the_work_of_another_assessment_is_refused_not_mixed(tmp_path, change):
 
 
 # -- the attainable room (--exact) ------------------------------------------------------
-SMALL_CELL = {
-    "name": "incapacitated",
-    "regime": "paper",
-    "seed": 101,
-    "subassemblies": 2,
-    "subassembly_tasks": 2,
-    "external_tasks": 1,
-    "robots": 2,
-    "human_only": 1,
-    "failable": 2,
-    "redo_can_fail": False,
-    "failure_range": [0.3, 0.5],
-}
+SMALL = {**SMALL_CELL, "name": "incapacitated", "seed": 101, "failure_range": [0.3, 0.5]}
 
 
 def test_exact_reports_the_optimal_policy_on_the_same_scenarios(tmp_path):
     config = tmp_path / "small.yaml"
-    config.write_text(f"domain: {json.dumps(SMALL_CELL)}\n")
+    config.write_text(f"domain: {json.dumps(SMALL)}\n")
     out = tmp_path / "small.json"
     proc = run(config, "--scenarios", 5, "--exact", "--output", out)
     assert proc.returncode == 0, proc.stderr
@@ -264,7 +252,7 @@ def test_exact_reports_the_optimal_policy_on_the_same_scenarios(tmp_path):
     assert "optimal policy" in proc.stdout
     # the independent routes: the tests' expectimax for the expectation, and each
     # scenario simulated here for the mean and the share
-    options = {k: v for k, v in SMALL_CELL.items() if k != "name"}
+    options = {k: v for k, v in SMALL.items() if k != "name"}
     domain = IncapacitatedDomain(options)
     problem = domain.generate()
     assert e["expected"] == pytest.approx(Expectimax(domain).value(State.initial(problem)), 1e-3)

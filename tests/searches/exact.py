@@ -11,6 +11,19 @@ from hindsched.core.dynamics import Action, apply_action, make_action, transitio
 from hindsched.core.state import State
 from searches.toy import Stall
 
+SMALL_CELL = {
+    "regime": "paper",
+    "subassemblies": 2,
+    "subassembly_tasks": 2,
+    "external_tasks": 1,
+    "robots": 2,
+    "human_only": 1,
+    "failable": 2,
+    "redo_can_fail": False,
+}
+"""Options of an 8-task incapacitated cell whose MMDP is finite and small enough for
+:class:`Expectimax` on whole states (a few seconds)."""
+
 
 class SafeRedoStall(Stall):
     """``toy-stall`` with redos that cannot fail, so the MMDP is finite."""

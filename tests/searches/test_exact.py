@@ -13,20 +13,9 @@ from hindsched.core.state import Phase, State, TaskState
 from hindsched.domains.incapacitated import IncapacitatedDomain
 from hindsched.searches import exact
 from hindsched.searches.exact import Exact, future_key, joint_actions
-from searches.exact import Expectimax, SafeRedoStall
+from searches.exact import SMALL_CELL, Expectimax, SafeRedoStall
 from searches.exact import joint_actions as all_actions
 from searches.toy import Fixable, mitigation_problem, prevention_problem
-
-SMALL = {
-    "regime": "paper",
-    "subassemblies": 2,
-    "subassembly_tasks": 2,
-    "external_tasks": 1,
-    "robots": 2,
-    "human_only": 1,
-    "failable": 2,
-    "redo_can_fail": False,
-}
 
 
 @pytest.fixture(autouse=True)
@@ -61,7 +50,7 @@ def test_exact_matches_the_tests_expectimax_on_the_mitigation_problem(p):
 
 @pytest.mark.parametrize("seed", [100, 101])
 def test_the_future_key_loses_nothing_on_a_small_incapacitated_cell(seed):
-    domain = IncapacitatedDomain({**SMALL, "seed": seed})
+    domain = IncapacitatedDomain({**SMALL_CELL, "seed": seed})
     problem = domain.generate()
     assert any(t.failure for t in problem.tasks)  # the test means something
     state = State.initial(problem)
@@ -73,7 +62,7 @@ def test_the_future_key_loses_nothing_on_a_small_incapacitated_cell(seed):
 
 
 def test_an_exact_run_is_feasible_and_every_decision_is_optimal_where_it_is_taken():
-    domain = IncapacitatedDomain({**SMALL, "seed": 102})
+    domain = IncapacitatedDomain({**SMALL_CELL, "seed": 102})
     problem = domain.generate()
     whole = Expectimax(domain)
     for seed in range(4):
@@ -94,7 +83,7 @@ def test_joint_actions_are_those_of_the_tests_enumeration_plus_waiting_when_idle
 
 
 def test_the_future_key_ignores_when_done_tasks_ran_but_not_how_long_running_ones_have():
-    domain = IncapacitatedDomain({**SMALL, "seed": 100})
+    domain = IncapacitatedDomain({**SMALL_CELL, "seed": 100})
     problem = domain.generate()
     a, b = problem.tasks[0].id, problem.tasks[1].id
     base = State.initial(problem)
@@ -111,7 +100,7 @@ def test_the_future_key_ignores_when_done_tasks_ran_but_not_how_long_running_one
 
 
 def test_a_cell_too_large_for_max_states_is_refused_in_one_line():
-    domain = IncapacitatedDomain({**SMALL, "seed": 100})
+    domain = IncapacitatedDomain({**SMALL_CELL, "seed": 100})
     state = State.initial(domain.generate())
     with pytest.raises(ProblemError, match=r"more than 50 states") as err:
         Exact({"max_states": 50}).decide(state, domain, None)
