@@ -91,6 +91,10 @@ def test_pooled_chunks_give_the_paired_figures_worked_out_by_hand(chunks):
     assert row.p == pytest.approx(0.1942, abs=1e-4)  # t = 6.25 / 3.75 on 3 d.f., two-sided
     # proven bounds of seeds 0 and 1 only: excess 20 + 20, gain 10 - 5
     assert row.bounded == 2 and row.captured == pytest.approx(5 / 40)
+    # its interval: residuals of gain - share * excess are 10 - 2.5 and -5 - 2.5, whose sd is
+    # 7.5 * sqrt(2); over sqrt(2) runs and the mean excess 20: a standard error of 0.375
+    lo, hi = row.captured_ci95
+    assert (lo, hi) == (pytest.approx(0.125 - 1.96 * 0.375), pytest.approx(0.125 + 1.96 * 0.375))
     assert row.room == pytest.approx(40 / 2 / 110)
     # ho's own gap on those runs: (90 - 80) + (125 - 100) over 90 + 125
     assert row.gap == pytest.approx(35 / 215)

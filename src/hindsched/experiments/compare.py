@@ -11,7 +11,8 @@ makespans, or runs and bounds of one seed on different problems. :func:`compare`
 gives, per case and method, the paired ``baseline − method`` (mean, standard error,
 two-sided paired t p-value, better / same / worse), the captured share of the room
 ``Σ(baseline − method) / Σ(baseline − bound)`` over the runs with a proven bound (see
-:mod:`hindsched.experiments.room`), the method's own gap to the bound
+:mod:`hindsched.experiments.room`) with its 95 % interval (the ratio estimator's, by the
+delta method over the paired runs), the method's own gap to the bound
 ``Σ(method − bound) / Σ method`` over the same runs (what is left for a better search,
 short of clairvoyance), failures per run and the planning time per decision.
 The paired p-value treats every run as an observation, but the runs of one problem share
@@ -85,6 +86,7 @@ class Row:
     decision_s_every_p95: float | None = None  # each run recorded its decisions' times
     instances: int = 0  # problems among the runs
     instance_p: float | None = None  # the t-test over the problems' mean differences
+    captured_ci95: tuple[float, float] | None = None  # the ratio estimator's (delta method)
 
 
 def _records(path: Path) -> list[dict[str, Any]]:
@@ -204,6 +206,7 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
     better, same = sum(x > 0 for x in d), sum(x == 0 for x in d)
     bounded = [i for i in seeds if (case, i) in p.bounds]
     room = captured = gap = None  # no run with a proven bound: no room to measure
+    captured_ci95 = None
     if bounded:
         excess = math.fsum(runs[case, baseline, i]["makespan"] - p.bounds[case, i] for i in bounded)
         gain = math.fsum(
@@ -214,6 +217,8 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         captured = gain / excess if excess else None
         own = math.fsum(runs[case, method, i]["makespan"] for i in bounded)
         gap = (own - math.fsum(p.bounds[case, i] for i in bounded)) / own
+        if captured is not None and len(bounded) > 1:
+            captured_ci95 = _share_interval(p, case, method, baseline, bounded, captured)
     by_problem: dict[str, list[float]] = {}
     for i, x in zip(seeds, d, strict=True):
         by_problem.setdefault(_group("instance", runs[case, baseline, i]), []).append(x)
@@ -249,7 +254,24 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
         decision_s_every_p95=every["decision_p95_s"],
         instances=len(means),
         instance_p=instance_p,
+        captured_ci95=captured_ci95,
     )
+
+
+def _share_interval(
+    p: Pool, case: str, method: str, baseline: str, bounded: list[int], share: float
+) -> tuple[float, float]:
+    """The captured share's 95 % interval: the ratio estimator's, by the delta method over
+    the paired runs, Var(G / E) ~ Var(g - share e) / (n mean(e)^2), with g the baseline's
+    gain over the method and e its excess over the bound in each run."""
+    base = [float(p.runs[case, baseline, i]["makespan"]) for i in bounded]
+    excess = [b - p.bounds[case, i] for b, i in zip(base, bounded, strict=True)]
+    gains = [
+        b - float(p.runs[case, method, i]["makespan"]) for b, i in zip(base, bounded, strict=True)
+    ]
+    resid = [g - share * e for g, e in zip(gains, excess, strict=True)]
+    se = statistics.stdev(resid) / (math.sqrt(len(bounded)) * statistics.fmean(excess))
+    return (share - 1.96 * se, share + 1.96 * se)
 
 
 def compare(p: Pool, baseline: str = "reactive", by: By = "none") -> list[Row]:
@@ -279,15 +301,19 @@ def markdown(rows: Sequence[Row]) -> str:
     """The rows as the Markdown table of docs/sections/ho.md."""
     lines = [
         "| case | method | runs | method mean | baseline − method (paired) | p | "
-        "better / same / worse | runs with bound | room | captured | gap to bound | "
-        "failures/run | s/decision: median of run medians / median, p95, max of run maxima | "
+        "better / same / worse | runs with bound | room | captured (95 % interval) | "
+        "gap to bound | failures/run | "
+        "s/decision: median of run medians / median, p95, max of run maxima | "
         "s/decision over every decision: median, p95 | p over instances (instances) |",
         "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|---|---:|",
     ]
     for r in rows:
         label = f"{r.method} [{r.group}]" if r.group else r.method
         room = _num(None if r.room is None else 100 * r.room, ".1f")
-        captured = _num(None if r.captured is None else 100 * r.captured, ".0f")
+        captured = _num(None if r.captured is None else 100 * r.captured, ".0f") + " %"
+        if r.captured_ci95 is not None:
+            lo, hi = r.captured_ci95
+            captured += f" ({100 * lo:.0f} to {100 * hi:.0f} %)"
         gap = _num(None if r.gap is None else 100 * r.gap, ".1f")
         every = (
             "–"
@@ -297,7 +323,7 @@ def markdown(rows: Sequence[Row]) -> str:
         lines.append(
             f"| {r.case} | {label} | {r.runs} | {r.mean:.1f} | "
             f"{r.diff_mean:+.1f} ± {r.diff_stderr:.1f} | {_num(r.p, '.2g')} | {r.better} / "
-            f"{r.same} / {r.worse} | {r.bounded} | {room} % | {captured} % | {gap} % | "
+            f"{r.same} / {r.worse} | {r.bounded} | {room} % | {captured} | {gap} % | "
             f"{r.failures:.2f} | {r.decision_s_median:.2f} / {r.decision_s_max_median:.2f}, "
             f"{r.decision_s_max_p95:.2f}, {r.decision_s_max:.2f} | {every} | "
             f"{_num(r.instance_p, '.2g')} ({r.instances}) |"
