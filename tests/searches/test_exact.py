@@ -107,3 +107,15 @@ def test_a_cell_too_large_for_max_states_is_refused_in_one_line():
     assert "\n" not in str(err.value)
     # the refused table is dropped: a later search with room for it solves the cell
     assert Exact().decide(state, domain, None).expected_makespan > 0
+
+
+def test_kept_tables_stay_within_max_states_in_all():
+    first = IncapacitatedDomain({**SMALL_CELL, "seed": 100})
+    second = IncapacitatedDomain({**SMALL_CELL, "seed": 101})
+    a = Exact().decide(State.initial(first.generate()), first, None).stats["states"]
+    b = Exact().decide(State.initial(second.generate()), second, None).stats["states"]
+    assert len(exact._TABLES) == 2  # both kept while there is room
+    Exact({"max_states": a + b - 1}).decide(State.initial(first.generate()), first, None)
+    assert len(exact._TABLES) == 1  # the older (second's) dropped to make room
+    again = Exact().decide(State.initial(first.generate()), first, None)
+    assert again.stats["new_states"] == 0  # first's table kept

@@ -24,7 +24,8 @@ value kept is the expected time still to go. This assumes, as every built-in dom
 that outcomes and contingencies depend on the problem and on which tasks are done or
 running and how, not on when a done task ran. Values depend on the problem alone, not on
 what a run learnt, so they are kept between runs on the same domain and options, in this
-process (at most :data:`_KEPT_TABLES` domains' tables; none past ``max_states``).
+process (at most :data:`_KEPT_TABLES` domains' tables and ``max_states`` values in all: the
+oldest tables are dropped first, so a long-lived process such as the service stays bounded).
 
 Each decision's stats: ``expected_makespan`` (exact), ``states`` (values kept),
 ``new_states`` (computed for this decision).
@@ -87,7 +88,7 @@ class Exact(Search):
         self._depth = 0
 
     def decide(self, state: State, domain: Domain, solver: Solver) -> Decision:
-        self._togo = _table(domain)
+        self._togo = _table(domain, self.options.max_states)
         before = len(self._togo)
         self._depth = 0
         limit = sys.getrecursionlimit()
@@ -155,13 +156,18 @@ class Exact(Search):
         return value
 
 
-def _table(domain: Domain) -> dict[Hashable, float]:
+def _table(domain: Domain, max_states: int) -> dict[Hashable, float]:
+    """The domain's table of values, the newest; older tables dropped while there are more
+    than :data:`_KEPT_TABLES` or more than ``max_states`` values in all."""
     key = (domain.name, json.dumps(domain.options.model_dump(mode="json"), sort_keys=True))
     table = _TABLES.pop(key, None)
     if table is None:
         table = {}
-        while len(_TABLES) >= _KEPT_TABLES:
-            del _TABLES[next(iter(_TABLES))]
+    while _TABLES and (
+        len(_TABLES) >= _KEPT_TABLES
+        or len(table) + sum(len(t) for t in _TABLES.values()) > max_states
+    ):
+        del _TABLES[next(iter(_TABLES))]
     _TABLES[key] = table  # the newest last
     return table
 
