@@ -241,10 +241,10 @@ def _attainable(
     gains = [reactive[r] - optimal[r]["makespan"] for r in runs]
     room = math.fsum(reactive[r] - solved[r]["bound"] for r in runs)
     gain = _mean_se(gains)
-    expected = {round(float(row["expected_makespan"]), 3) for row in optimal.values()}
+    expected = round(float(next(iter(optimal.values()))["expected_makespan"]), 3)  # the root's
     return {
         **_mean_se([float(optimal[r]["makespan"]) for r in sorted(optimal)]),
-        "expected": min(expected),  # one value: the root's, the same in every run
+        "expected": expected,
         "gain": gain,
         "captures": round(math.fsum(gains) / room, 4) if room > 0 else None,
     }

@@ -175,7 +175,7 @@ def _table(domain: Domain, max_states: int) -> dict[Hashable, float]:
 def future_key(state: State, domain: Domain) -> Hashable:
     """What a state's future depends on (see the module docstring), not its absolute time."""
     now = state.time
-    agents = getattr(domain, "done_agents_matter", True)
+    agents = domain.done_agents_matter
     running, done = Phase.RUNNING, Phase.DONE
     parts = []
     for ts in state.tasks:
