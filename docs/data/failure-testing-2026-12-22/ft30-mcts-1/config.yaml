@@ -1,0 +1,16 @@
+# Seventeenth round, R17-A (docs/data/failure-testing-2026-12-22/DECLARED.txt).
+name: ft30-mcts-1
+description: >
+  Table III's 30-task case (failure testing, paper regime, instance seed 3), runs 1-49 of the 100 sampled scenarios of docs/data/ho-2026-12-18/table3-30-sampled (scenario seed = run): mcts (300 iterations), reactive for pairing; no bounds (the committed ones of the same scenarios are used).
+solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
+bound: false
+cases:
+  - {label: "30", domain: {name: failure_testing, regime: paper, assemblies: 4, tasks: 30, seed: 3}}
+searches:
+  - {name: reactive}
+  - {name: mcts, iterations: 300}
+runs: 49
+seed: 1
+scenarios: random
+gantt: []
+executor: {name: process, workers: 1}

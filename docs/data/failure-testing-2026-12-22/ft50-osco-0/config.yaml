@@ -1,0 +1,17 @@
+# Seventeenth round, R17-E (docs/data/failure-testing-2026-12-22/DECLARED.txt).
+name: ft50-osco-0
+description: >
+  Table III's 50-task case (failure testing, paper regime, instance seed 3), runs 0-4 of the 100 sampled scenarios of docs/data/ho-2026-12-18/table3-50-sampled-* (scenario seed = run): consensus and regret (10 scenarios, 4 candidates), reactive for pairing; no bounds (the committed ones of the same scenarios are used).
+solver: {name: cpsat, workers: 1, time_limit_s: 60, max_deterministic_time: 1.0}
+bound: false
+cases:
+  - {label: "50", domain: {name: failure_testing, regime: paper, assemblies: 4, tasks: 50, seed: 3}}
+searches:
+  - {name: reactive}
+  - {name: consensus, scenarios: 10, candidates: 4}
+  - {name: regret, scenarios: 10, candidates: 4}
+runs: 5
+seed: 0
+scenarios: random
+gantt: []
+executor: {name: process, workers: 1}
