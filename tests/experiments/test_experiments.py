@@ -331,3 +331,19 @@ def test_a_work_ladder_study_refuses_a_solver_without_a_work_limit(tmp_path):
     proc = subprocess.run(cmd, capture_output=True, text=True)
     assert proc.returncode == 2 and "no work limit" in proc.stderr
     assert proc.stderr.count("\n") == 1 and not out.exists()
+
+
+def test_anova_is_undefined_without_spread_within_the_methods():
+    import warnings
+
+    from scipy.stats import f_oneway
+
+    from hindsched.experiments.summary import anova_p
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert anova_p([[352.0], [360.0]]) is None  # one run each: no within-method spread
+        assert anova_p([[352.0, 352.0], [352.0]]) is None  # every run the same
+        assert anova_p([[1.0, 2.0, 3.0]]) is None  # one method
+        p = anova_p([[1.0, 2.0, 3.0], [4.0]])
+    assert p == pytest.approx(float(f_oneway([1.0, 2.0, 3.0], [4.0]).pvalue))
