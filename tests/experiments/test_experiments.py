@@ -347,3 +347,15 @@ def test_anova_is_undefined_without_spread_within_the_methods():
         assert anova_p([[1.0, 2.0, 3.0]]) is None  # one method
         p = anova_p([[1.0, 2.0, 3.0], [4.0]])
     assert p == pytest.approx(float(f_oneway([1.0, 2.0, 3.0], [4.0]).pvalue))
+
+
+def test_the_process_executor_exits_cleanly_from_the_command(finished, tmp_path):
+    out = tmp_path / "processes"
+    cmd = [sys.executable, "-m", "hindsched", "experiment", str(CONFIG), "--output", str(out)]
+    cmd += ["--executor", "process", "--workers", "2", "--quiet", "--no-figures"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "Traceback" not in proc.stderr and "Exception ignored" not in proc.stderr
+    assert sorted(map(json.dumps, map(outcome, rows(out)))) == sorted(
+        map(json.dumps, map(outcome, rows(finished)))
+    )

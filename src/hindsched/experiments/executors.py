@@ -47,6 +47,7 @@ def run(
 def _processes(specs: Sequence[RunSpec], workers: int, fn: Job) -> Iterator[dict[str, Any]]:
     context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    done = False
     try:
         pending: set[Future[dict[str, Any]]] = set()
         queue = list(specs)
@@ -56,8 +57,12 @@ def _processes(specs: Sequence[RunSpec], workers: int, fn: Job) -> Iterator[dict
             finished, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in finished:
                 yield future.result()
+        done = True
     finally:
-        pool.shutdown(wait=False, cancel_futures=True)
+        # Interrupted: cancel and return at once. Finished: wait for the idle workers to
+        # exit, so that no manager thread is left for the interpreter's exit to wake up
+        # on a closed pipe (which prints "Exception ignored ... Bad file descriptor").
+        pool.shutdown(wait=done, cancel_futures=not done)
 
 
 def _ray(

@@ -46,7 +46,11 @@ def anova_p(groups: Sequence[Sequence[float]]) -> float | None:
     each), or when every run has the same value.
     """
     groups = [g for g in groups if len(g) > 0]
-    if len(groups) < 2 or sum(len(g) for g in groups) <= len(groups) or all(len(set(g)) <= 1 and g[0] == groups[0][0] for g in groups):
+    if (
+        len(groups) < 2
+        or sum(len(g) for g in groups) <= len(groups)
+        or all(len(set(g)) <= 1 and g[0] == groups[0][0] for g in groups)
+    ):
         return None
     from scipy.stats import f_oneway
 
