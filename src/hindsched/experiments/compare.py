@@ -208,17 +208,23 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
     room = captured = gap = None  # no run with a proven bound: no room to measure
     captured_ci95 = None
     if bounded:
-        excess = math.fsum(runs[case, baseline, i]["makespan"] - p.bounds[case, i] for i in bounded)
-        gain = math.fsum(
-            runs[case, baseline, i]["makespan"] - runs[case, method, i]["makespan"] for i in bounded
-        )
-        base_mean = statistics.fmean(runs[case, baseline, i]["makespan"] for i in bounded)
-        room = excess / len(bounded) / base_mean
+        with_bound = [  # (baseline, method, bound) per run
+            (
+                runs[case, baseline, i]["makespan"],
+                runs[case, method, i]["makespan"],
+                p.bounds[case, i],
+            )
+            for i in bounded
+        ]
+        excesses = [b - lb for b, _, lb in with_bound]
+        gains = [b - m for b, m, _ in with_bound]
+        excess, gain = math.fsum(excesses), math.fsum(gains)
+        room = excess / len(bounded) / statistics.fmean(b for b, _, _ in with_bound)
         captured = gain / excess if excess else None
-        own = math.fsum(runs[case, method, i]["makespan"] for i in bounded)
-        gap = (own - math.fsum(p.bounds[case, i] for i in bounded)) / own
+        own = math.fsum(m for _, m, _ in with_bound)
+        gap = (own - math.fsum(lb for _, _, lb in with_bound)) / own
         if captured is not None and len(bounded) > 1:
-            captured_ci95 = _share_interval(p, case, method, baseline, bounded, captured)
+            captured_ci95 = _share_interval(gains, excesses, captured)
     by_problem: dict[str, list[float]] = {}
     for i, x in zip(seeds, d, strict=True):
         by_problem.setdefault(_group("instance", runs[case, baseline, i]), []).append(x)
@@ -258,19 +264,12 @@ def _row(p: Pool, case: str, method: str, group: str, seeds: list[int], baseline
     )
 
 
-def _share_interval(
-    p: Pool, case: str, method: str, baseline: str, bounded: list[int], share: float
-) -> tuple[float, float]:
+def _share_interval(gains: list[float], excesses: list[float], share: float) -> tuple[float, float]:
     """The captured share's 95 % interval: the ratio estimator's, by the delta method over
     the paired runs, Var(G / E) ~ Var(g - share e) / (n mean(e)^2), with g the baseline's
     gain over the method and e its excess over the bound in each run."""
-    base = [float(p.runs[case, baseline, i]["makespan"]) for i in bounded]
-    excess = [b - p.bounds[case, i] for b, i in zip(base, bounded, strict=True)]
-    gains = [
-        b - float(p.runs[case, method, i]["makespan"]) for b, i in zip(base, bounded, strict=True)
-    ]
-    resid = [g - share * e for g, e in zip(gains, excess, strict=True)]
-    se = statistics.stdev(resid) / (math.sqrt(len(bounded)) * statistics.fmean(excess))
+    resid = [g - share * e for g, e in zip(gains, excesses, strict=True)]
+    se = statistics.stdev(resid) / (math.sqrt(len(gains)) * statistics.fmean(excesses))
     return (share - 1.96 * se, share + 1.96 * se)
 
 
